@@ -1,0 +1,1 @@
+"""Curves to images: spline-to-Bezier conversion, SVG writing and PNG rasterization."""
