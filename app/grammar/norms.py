@@ -1,0 +1,235 @@
+"""Facial norms as data: the measurement catalogue, per-profile norms and populations.
+
+Three files in `data/`, validated when loaded (every problem is reported with its file and
+row, all at once):
+
+- `measurements.csv`: every measurement the face model uses (paper Tables 3.1-3.13) and its
+  role: `sampled` (drawn from its norm), `split` (drawn from its norm, then divided into the
+  parts its formula names so that a relation such as ex-ex = en-en + 2 en-ex holds exactly),
+  `split-remainder` (the last part of a split), or `derived` (a linear formula of others).
+- `norms.csv`: mean and SD per profile and measurement, with method, source and status
+  copied from the collected anthropometry, and how any missing value was derived.
+- `populations.json`: the populations a request may name, each one or more profiles.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+from app.grammar.formulas import FormulaError, Linear, parse
+
+DATA_DIR = Path(__file__).parent / "data"
+ROLES = ("sampled", "split", "split-remainder", "derived")
+MEASUREMENT_COLUMNS = ("name", "farkas", "role", "formula", "description", "source")
+NORM_COLUMNS = ("profile", "measurement", "mean_mm", "sd_mm", "n", "method", "kind", "status", "source", "derivation")
+NORM_KINDS = ("measured", "measured-sd-derived", "derived", "inferred")
+
+
+class NormsError(ValueError):
+    """A norms data file is malformed; the message names the file and row of every problem."""
+
+
+@dataclass(frozen=True)
+class Measurement:
+    name: str
+    farkas: str
+    role: str
+    formula: Linear | None
+    formula_text: str
+    description: str
+    source: str
+
+
+@dataclass(frozen=True)
+class Norm:
+    measurement: str
+    mean: float
+    sd: float
+    n: str
+    method: str
+    kind: str
+    status: str
+    source: str
+    derivation: str
+
+    @property
+    def bounds(self) -> tuple[float, float]:
+        """The sampling range, paper section 3.4.1: one SD either side of the mean."""
+        return self.mean - self.sd, self.mean + self.sd
+
+
+@dataclass(frozen=True)
+class Population:
+    id: str
+    label: str
+    profiles: tuple[str, ...]
+    source: str
+    caution: str
+
+
+@dataclass(frozen=True)
+class Catalogue:
+    measurements: dict[str, Measurement]
+    profiles: dict[str, dict[str, Norm]]
+    populations: dict[str, Population]
+    default_population: str
+
+
+def _read_csv(path: Path, columns: tuple[str, ...], problems: list[str]) -> list[tuple[int, dict[str, str]]]:
+    with open(path, newline="", encoding="utf-8") as f:
+        reader = csv.DictReader(f)
+        missing = [c for c in columns if c not in (reader.fieldnames or [])]
+        if missing:
+            problems.append(f"{path.name}: missing column(s) {', '.join(missing)}; expected {', '.join(columns)}")
+            return []
+        return [(i + 2, row) for i, row in enumerate(reader)]
+
+
+def _load_measurements(path: Path, problems: list[str]) -> dict[str, Measurement]:
+    rows = _read_csv(path, MEASUREMENT_COLUMNS, problems)
+    names = {row["name"].strip() for _, row in rows}
+    out: dict[str, Measurement] = {}
+
+    def resolve(name: str) -> Linear:
+        if name not in names:
+            raise FormulaError(f"unknown measurement {name!r}")
+        return Linear({name: 1.0})
+
+    for line, row in rows:
+        name, role, text = row["name"].strip(), row["role"].strip(), row["formula"].strip()
+        where = f"{path.name} row {line} ({name})"
+        if name in out:
+            problems.append(f"{where}: duplicate measurement")
+            continue
+        if role not in ROLES:
+            problems.append(f"{where}: unknown role {role!r}; expected one of: {', '.join(ROLES)}")
+            continue
+        form = None
+        if role in ("split", "derived"):
+            try:
+                form = parse(text, resolve)
+            except FormulaError as exc:
+                problems.append(f"{where}: {exc}")
+                continue
+        elif text:
+            problems.append(f"{where}: a {role} measurement takes no formula")
+        out[name] = Measurement(name, row["farkas"].strip(), role, form, text, row["description"], row["source"])
+    _check_splits(out, path.name, problems)
+    _check_derived_order(out, path.name, problems)
+    return out
+
+
+def _check_splits(ms: dict[str, Measurement], fname: str, problems: list[str]) -> None:
+    for m in ms.values():
+        if m.role != "split" or m.formula is None:
+            continue
+        parts = list(m.formula.coef.items())
+        if len(parts) != 2 or m.formula.const != 0.0 or any(c <= 0 for _, c in parts):
+            problems.append(f"{fname} ({m.name}): a split formula must be 'a + c*b' with positive coefficients")
+            continue
+        for part, _ in parts:
+            if ms[part].role not in ("sampled", "split", "split-remainder"):
+                problems.append(f"{fname} ({m.name}): split part {part!r} must be sampled, split or split-remainder")
+        last = parts[-1][0]  # written last in the formula: the remainder
+        if ms[last].role not in ("split", "split-remainder"):
+            problems.append(f"{fname} ({m.name}): the last part {last!r} is the remainder and must be "
+                            "split-remainder or split")
+
+
+def _check_derived_order(ms: dict[str, Measurement], fname: str, problems: list[str]) -> None:
+    seen: set[str] = set()
+    for m in ms.values():
+        if m.role == "derived" and m.formula is not None:
+            later = [n for n in m.formula.names() if ms[n].role == "derived" and n not in seen]
+            if later:
+                problems.append(f"{fname} ({m.name}): uses derived {', '.join(sorted(later))} defined later or in a cycle")
+        seen.add(m.name)
+
+
+def _number(text: str, what: str, where: str, problems: list[str]) -> float | None:
+    try:
+        value = float(text)
+    except ValueError:
+        problems.append(f"{where}: {what} {text!r} is not a number")
+        return None
+    if not math.isfinite(value) or value <= 0:
+        problems.append(f"{where}: {what} must be a positive number of mm, got {text!r}")
+        return None
+    return value
+
+
+def _load_norms(path: Path, ms: dict[str, Measurement], problems: list[str]) -> dict[str, dict[str, Norm]]:
+    profiles: dict[str, dict[str, Norm]] = {}
+    for line, row in _read_csv(path, NORM_COLUMNS, problems):
+        profile, name = row["profile"].strip(), row["measurement"].strip()
+        where = f"{path.name} row {line} ({profile}, {name})"
+        if name not in ms:
+            problems.append(f"{where}: unknown measurement {name!r}; known: {', '.join(ms)}")
+            continue
+        if ms[name].role == "derived":
+            problems.append(f"{where}: {name} is derived by its formula and takes no norm")
+            continue
+        if row["kind"].strip() not in NORM_KINDS:
+            problems.append(f"{where}: unknown kind {row['kind']!r}; expected one of: {', '.join(NORM_KINDS)}")
+        if not row["source"].strip():
+            problems.append(f"{where}: every norm must name its source")
+        mean = _number(row["mean_mm"], "mean", where, problems)
+        sd = _number(row["sd_mm"], "SD", where, problems)
+        if mean is None or sd is None:
+            continue
+        norms = profiles.setdefault(profile, {})
+        if name in norms:
+            problems.append(f"{where}: duplicate norm")
+            continue
+        norms[name] = Norm(name, mean, sd, row["n"].strip(), row["method"].strip(), row["kind"].strip(),
+                           row["status"].strip(), row["source"].strip(), row["derivation"].strip())
+    for profile, norms in profiles.items():
+        needed = [m.name for m in ms.values() if m.role in ("sampled", "split") and m.name not in norms]
+        if needed:
+            problems.append(f"{path.name}: profile {profile} has no norm for {', '.join(needed)}")
+    return profiles
+
+
+def _load_populations(path: Path, profiles: dict[str, dict[str, Norm]],
+                      problems: list[str]) -> tuple[dict[str, Population], str]:
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+        entries, default = doc["populations"], doc["default"]
+    except (ValueError, KeyError, TypeError) as exc:
+        problems.append(f"{path.name}: expected {{'default': id, 'populations': [...]}}: {exc}")
+        return {}, ""
+    out: dict[str, Population] = {}
+    for i, e in enumerate(entries):
+        try:
+            pop = Population(e["id"], e["label"], tuple(e["profiles"]), e["source"], e["caution"])
+        except (KeyError, TypeError) as exc:
+            problems.append(f"{path.name} population {i}: missing field {exc}")
+            continue
+        unknown = [p for p in pop.profiles if p not in profiles]
+        if unknown or not pop.profiles:
+            problems.append(f"{path.name} population {pop.id}: unknown or no profiles {unknown}")
+        out[pop.id] = pop
+    if default not in out:
+        problems.append(f"{path.name}: default population {default!r} is not defined")
+    return out, default
+
+
+def load_catalogue(data_dir: Path = DATA_DIR) -> Catalogue:
+    problems: list[str] = []
+    ms = _load_measurements(data_dir / "measurements.csv", problems)
+    profiles = _load_norms(data_dir / "norms.csv", ms, problems) if not problems else {}
+    pops, default = _load_populations(data_dir / "populations.json", profiles, problems) if not problems else ({}, "")
+    if problems:
+        raise NormsError("invalid norms data:\n" + "\n".join(problems))
+    return Catalogue(ms, profiles, pops, default)
+
+
+@lru_cache(maxsize=1)
+def catalogue() -> Catalogue:
+    """The project's catalogue, loaded and validated once."""
+    return load_catalogue()

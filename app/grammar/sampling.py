@@ -1,0 +1,143 @@
+"""Sampling a consistent set of measurements within one SD of their means.
+
+Paper section 3.4.1: each measurement is drawn at random within one standard deviation of
+its mean. Drawing them independently breaks the relations between them (ex-ex must equal
+en-en + 2 en-ex; n-gn must equal n-sn + sn-sto + sto-gn), and the published means do not
+even satisfy those relations (Farkas' en-ex is a 3D distance, longer than its frontal
+projection). Like DeCarlo et al. (1998), the sampled set is adapted to the constraints, here
+exactly and without rejection:
+
+- a `split` measurement T = a + c*b is drawn first, from its truncated normal restricted to
+  the values its parts can reach (each part within its own +-1 SD);
+- then `a` is drawn from its truncated normal restricted to the values that leave the
+  remainder b = (T - a) / c inside b's reachable range;
+- b is the remainder (and is split in turn if it is itself a split).
+
+Every drawn value is the inverse-CDF image of one uniform from the stream named
+`measure:<name>`, so a face's measurements depend only on its seed and the data, and the
+"central" identity (every uniform at 0.5) is a well-defined mean face.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from statistics import NormalDist
+
+import numpy as np
+from scipy.special import ndtr, ndtri
+
+from app.grammar.norms import Catalogue, Measurement, Norm
+from app.grammar.seeding import Streams, stream_keys
+
+_STD = NormalDist()
+INF = math.inf
+
+
+class SamplingError(ValueError):
+    """The norms make a relation impossible to satisfy within one SD."""
+
+
+@dataclass(frozen=True)
+class _Split:
+    total: int  # index of T in the value vector
+    part: int  # index of a
+    remainder: int  # index of b
+    c_part: float
+    c_rem: float
+
+
+def _truncnorm(u: float, mean: float, sd: float, lo: float, hi: float) -> float:
+    a, b = _STD.cdf((lo - mean) / sd), _STD.cdf((hi - mean) / sd)
+    return mean + sd * _STD.inv_cdf(a + u * (b - a))
+
+
+class MeasurementSampler:
+    """Compiled sampler for one profile: `sample(streams)` -> all measurement values."""
+
+    def __init__(self, catalogue: Catalogue, profile: str) -> None:
+        ms = catalogue.measurements
+        self.profile = profile
+        self.norms: dict[str, Norm] = catalogue.profiles[profile]
+        self.names: tuple[str, ...] = tuple(ms)
+        self.index = {n: i for i, n in enumerate(self.names)}
+        self._ranges = {n: self._range(ms, n) for n in self.names if ms[n].role != "derived"}
+        parts = {p for m in ms.values() if m.role == "split" and m.formula for p in m.formula.coef}
+        self._roots = [n for n in self.names if ms[n].role in ("sampled", "split") and n not in parts]
+        self._independent = [n for n in self._roots if ms[n].role == "sampled"]
+        self._split_roots = [n for n in self._roots if ms[n].role == "split"]
+        self._drawn = [n for n in self.names if n in self.norms]  # every value that reads a stream
+        self._keys = stream_keys([f"measure:{n}" for n in self._drawn])
+        self._splits = {n: self._compile_split(ms[n]) for n in self.names if ms[n].role == "split"}
+        self._derived = [(self.index[m.name], [(self.index[k], c) for k, c in m.formula.coef.items()], m.formula.const)
+                         for m in ms.values() if m.role == "derived" and m.formula is not None]
+        self._prepare_independent()
+
+    def _range(self, ms: dict[str, Measurement], name: str) -> tuple[float, float]:
+        """The values `name` can take with every measurement within +-1 SD (split parts included)."""
+        lo, hi = self.norms[name].bounds if name in self.norms else (-INF, INF)
+        m = ms[name]
+        if m.role == "split" and m.formula is not None:
+            reach = [self._range(ms, p) for p in m.formula.coef]
+            coefs = list(m.formula.coef.values())
+            lo = max(lo, sum(c * r[0] for c, r in zip(coefs, reach)))
+            hi = min(hi, sum(c * r[1] for c, r in zip(coefs, reach)))
+        if not lo <= hi:
+            raise SamplingError(f"profile {self.profile}: {name} cannot satisfy its relation within one SD "
+                                f"(reachable range is empty)")
+        return lo, hi
+
+    def _compile_split(self, m: Measurement) -> _Split:
+        (a, ca), (b, cb) = list(m.formula.coef.items())
+        return _Split(self.index[m.name], self.index[a], self.index[b], ca, cb)
+
+    def _prepare_independent(self) -> None:
+        idx = [self._drawn.index(n) for n in self._independent]
+        norms = [self.norms[n] for n in self._independent]
+        self._ind_u = np.array(idx, dtype=np.intp)
+        self._ind_out = np.array([self.index[n] for n in self._independent], dtype=np.intp)
+        self._ind_mean = np.array([n.mean for n in norms])
+        self._ind_sd = np.array([n.sd for n in norms])
+        self._ind_cdf_lo = ndtr(-1.0)
+        self._ind_cdf_span = ndtr(1.0) - ndtr(-1.0)
+        self._u_pos = {n: i for i, n in enumerate(self._drawn)}
+
+    def uniforms(self, streams: Streams) -> np.ndarray:
+        return streams.uniforms_for_keys(self._keys)
+
+    def sample(self, streams: Streams) -> np.ndarray:
+        return self.from_uniforms(self.uniforms(streams))
+
+    def central(self) -> np.ndarray:
+        """The mean face: every stream's uniform at 0.5 (each conditional median)."""
+        return self.from_uniforms(np.full(len(self._drawn), 0.5))
+
+    def from_uniforms(self, u: np.ndarray) -> np.ndarray:
+        values = np.zeros(len(self.names))
+        values[self._ind_out] = self._ind_mean + self._ind_sd * ndtri(
+            self._ind_cdf_lo + u[self._ind_u] * self._ind_cdf_span)
+        for name in self._split_roots:
+            lo, hi = self._ranges[name]
+            norm = self.norms[name]
+            values[self.index[name]] = _truncnorm(float(u[self._u_pos[name]]), norm.mean, norm.sd, lo, hi)
+            self._split(name, values, u)
+        for out, terms, const in self._derived:
+            values[out] = const + sum(c * values[i] for i, c in terms)
+        return values
+
+    def _split(self, name: str, values: np.ndarray, u: np.ndarray) -> None:
+        s = self._splits[name]
+        part, rem = self.names[s.part], self.names[s.remainder]
+        total = values[s.total]
+        rlo, rhi = self._ranges[rem]
+        plo, phi = self._ranges[part]
+        lo = max(plo, (total - s.c_rem * rhi) / s.c_part)
+        hi = min(phi, (total - s.c_rem * rlo) / s.c_part)
+        norm = self.norms[part]
+        values[s.part] = _truncnorm(float(u[self._u_pos[part]]), norm.mean, norm.sd, lo, hi)
+        values[s.remainder] = (total - s.c_part * values[s.part]) / s.c_rem
+        if rem in self._splits:
+            self._split(rem, values, u)
+
+    def as_dict(self, values: np.ndarray) -> dict[str, float]:
+        return {n: float(v) for n, v in zip(self.names, values)}

@@ -1,0 +1,105 @@
+"""A face's seed, split into named random streams.
+
+Every random choice a face makes (a measurement, an OR branch, a variant) reads its own
+stream, named after what it decides. A stream is a pure function of (seed, name): adding a
+new random choice adds a new name and cannot reshuffle the existing ones, and nothing
+depends on the order in which choices are made.
+
+The streams are counter-based: a stream's k-th uniform is SplitMix64 applied to the seed,
+the stream's 64-bit key (BLAKE2b of its name) and k. This is plain integer arithmetic, so
+the values are the same on every platform and every NumPy version, and a whole face's
+uniforms come from one vectorized call. `generator(name)` gives a full NumPy Generator
+for the rare choice that needs one.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from functools import lru_cache
+
+import numpy as np
+
+SEED_MAX = 2**63 - 1
+_MASK = np.uint64(0xFFFFFFFFFFFFFFFF)
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_M1 = np.uint64(0xBF58476D1CE4E5B9)
+_M2 = np.uint64(0x94D049BB133111EB)
+
+
+class SeedError(ValueError):
+    """The seed is not an integer in 0..2^63-1 nor a non-empty string."""
+
+
+def normalize_seed(seed: int | str) -> int:
+    """An integer seed as given, or a string hashed (SHA-256, first 63 bits) into one."""
+    if isinstance(seed, bool):
+        raise SeedError(f"seed must be an integer 0..{SEED_MAX} or a string, not a boolean")
+    if isinstance(seed, int):
+        if not 0 <= seed <= SEED_MAX:
+            raise SeedError(f"seed {seed} is out of range; expected an integer 0..{SEED_MAX} or a string")
+        return seed
+    if isinstance(seed, str):
+        if not seed:
+            raise SeedError("seed is an empty string; expected an integer 0..2^63-1 or a non-empty string")
+        digest = hashlib.sha256(seed.encode("utf-8")).digest()
+        return int.from_bytes(digest[:8], "big") >> 1
+    raise SeedError(f"seed must be an integer or a string, not {type(seed).__name__}")
+
+
+@lru_cache(maxsize=4096)
+def stream_key(name: str) -> int:
+    """The 64-bit key of a stream name (stable: BLAKE2b, not Python's salted hash)."""
+    return int.from_bytes(hashlib.blake2b(name.encode("utf-8"), digest_size=8).digest(), "little")
+
+
+def stream_keys(names: list[str] | tuple[str, ...]) -> np.ndarray:
+    """Keys for many names, to precompute once where a hot path reads the same streams."""
+    return np.array([stream_key(n) for n in names], dtype=np.uint64)
+
+
+def _splitmix64(z: np.ndarray) -> np.ndarray:
+    with np.errstate(over="ignore"):
+        z = (z + _GOLDEN) & _MASK
+        z = ((z ^ (z >> np.uint64(30))) * _M1) & _MASK
+        z = ((z ^ (z >> np.uint64(27))) * _M2) & _MASK
+        return z ^ (z >> np.uint64(31))
+
+
+def _to_unit(bits: np.ndarray) -> np.ndarray:
+    # 53 high bits -> [0, 1); +0.5 ulp keeps values strictly inside (0, 1) for inverse CDFs.
+    return ((bits >> np.uint64(11)).astype(np.float64) + 0.5) * (1.0 / 9007199254740992.0)
+
+
+class Streams:
+    """The named random streams of one face."""
+
+    __slots__ = ("seed", "_seed_mix")
+
+    def __init__(self, seed: int | str) -> None:
+        self.seed = normalize_seed(seed)
+        self._seed_mix = _splitmix64(np.array([self.seed], dtype=np.uint64))[0]
+
+    def uniforms_for_keys(self, keys: np.ndarray, index: int = 0) -> np.ndarray:
+        """The `index`-th uniform in (0, 1) of each stream whose key is given (vectorized)."""
+        with np.errstate(over="ignore"):
+            z = _splitmix64(keys ^ self._seed_mix)
+            z = _splitmix64(z + np.uint64(index) * _GOLDEN)
+        return _to_unit(z)
+
+    def uniforms(self, name: str, count: int) -> np.ndarray:
+        """The first `count` uniforms of one stream."""
+        keys = np.full(count, stream_key(name), dtype=np.uint64)
+        with np.errstate(over="ignore"):
+            z = _splitmix64(keys ^ self._seed_mix)
+            z = _splitmix64(z + np.arange(count, dtype=np.uint64) * _GOLDEN)
+        return _to_unit(z)
+
+    def uniform(self, name: str, index: int = 0) -> float:
+        """One uniform in (0, 1) from the named stream."""
+        key = np.array([stream_key(name)], dtype=np.uint64)
+        return float(self.uniforms_for_keys(key, index)[0])
+
+    def generator(self, name: str) -> np.random.Generator:
+        """A NumPy Generator for the named stream, for choices that need a full generator."""
+        seq = np.random.SeedSequence(entropy=self.seed, spawn_key=(stream_key(name),))
+        return np.random.Generator(np.random.PCG64(seq))
