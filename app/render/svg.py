@@ -1,0 +1,239 @@
+"""A Scene as one small, stable SVG document.
+
+The document carries the drawing and nothing else: no title, description, comments, ids,
+classes or data attributes, so a face inlined in a page does not give its emotion,
+intensity or seed away. Its shape is fixed:
+
+    <svg xmlns=... width=size height=size viewBox="x y side side">
+    <rect .../>                                         (unless the background is None)
+    <g fill="none" stroke=... stroke-linecap="round" stroke-linejoin="round">
+      <g stroke-width="w"><path d="M..C.."/>...</g>     (strokes sharing a width)
+      <path stroke-width="w" d="..."/>                  (a width used by one stroke only)
+      <circle ... stroke-width="w"/>                    (open circles)
+    </g>
+    <g fill=stroke colour><circle .../>...</g>           (filled circles)
+    </svg>
+
+Numbers are face millimetres rounded to 0.01 mm (0.08 px at 2048 px for a head), stroke
+widths to 0.001 mm, written shortest-form: no trailing zeros or bare point, never "-0"
+("12.3", "-0.05", "7"). Stroke coordinates must lie within +-999.99 mm (ValueError
+otherwise, which also catches NaN). The viewBox is rounded outwards so that it always
+contains the crop box. Strokes are grouped by width, narrowest first and in scene order
+within a group; with one colour and opaque paint the drawing order does not show. A stroke
+or circle of width <= 0 is left out; a positive width is never written as 0. Filled
+circles (pupils) are discs of their radius, not outlined, so the line width scale does
+not change their size.
+
+Speed: a face has ~1,000 coordinates, and formatting them one by one in Python would cost
+more than the rest of the pipeline. They are rounded to integers and spelled by NumPy in
+one pass instead: a table lookup gives each number an 8-byte row of characters and a
+mask of the bytes to keep; one-byte markers before each path's first number become the
+path markup through one bytes.replace, and one bytes.split cuts the width groups apart.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Literal
+
+import numpy as np
+
+from app.render.scene import Box, Circle, Scene
+from app.render.splines import path_points
+
+SIZE_MIN, SIZE_MAX = 32, 2048
+_COLOUR = re.compile(r"#[0-9a-fA-F]{6}")
+_LIMIT_MM = 999.99  # stroke coordinates are spelled with at most 3 integer digits
+
+
+def _digit_tables() -> tuple[np.ndarray, np.ndarray]:
+    """For every q = 0..99999 (a magnitude in 0.01 mm): its 8-byte row and which bytes to keep.
+
+    A row is [prefix, "-", "ddd.dd"] packed into one uint64, so that a single table lookup
+    per number fills a whole row (NumPy's per-digit integer division is slow, and so is
+    writing a lookup into a strided slice). The mask drops leading zeros (keeping the units
+    digit), and the point and decimals when they are zero; the caller writes the prefix
+    byte and whether to keep the sign.
+    """
+    k = np.arange(10**5)
+    digits = (k[:, None] // 10 ** np.arange(4, -1, -1)) % 10 + ord("0")
+    chars = np.empty((k.size, 8), dtype=np.uint8)
+    chars[:, 0], chars[:, 1] = ord(" "), ord("-")
+    chars[:, 2:] = np.insert(digits, 3, ord("."), axis=1)
+    cents, tenths = k % 100 != 0, k % 10 != 0
+    on = np.ones_like(cents)
+    keep = np.stack([on, on, k >= 10**4, k >= 10**3, on, cents, cents, tenths], axis=1).astype(np.uint8)
+    rows, masks = chars.view(np.uint64).ravel(), keep.view(np.uint64).ravel()
+    rows.setflags(write=False)
+    masks.setflags(write=False)
+    return rows, masks
+
+
+_DIGITS, _DIGITS_KEEP = _digit_tables()
+# Prefix byte of each path point's x, by PathPlan.row_role: a new path, its C command, or
+# a space. The new-path byte becomes markup later; a width group's first path gets 0x02.
+_ROLE_PREFIX = np.array([ord(" "), 1, ord("C")], dtype=np.uint8)
+_PATH_START, _GROUP_START = b"\x01", b"\x02"
+
+
+@dataclass(frozen=True)
+class RenderOptions:
+    """How to draw a scene; validated here, normalized so that equal options give equal bytes."""
+
+    size: int = 512  # image width and height in px
+    stroke: str = "#000000"  # #rrggbb
+    background: str | None = "#ffffff"  # #rrggbb, or None for transparent
+    line_width: float = 1.0  # scale applied to every stroke width
+    padding: float = 0.04  # margin around the crop box, as a fraction of its larger side
+    crop: Literal["head", "face"] = "head"
+
+    def __post_init__(self) -> None:
+        if isinstance(self.size, bool) or not isinstance(self.size, int):
+            raise TypeError(f"size must be an integer, got {self.size!r}")
+        if not SIZE_MIN <= self.size <= SIZE_MAX:
+            raise ValueError(f"size must be {SIZE_MIN}..{SIZE_MAX} px, got {self.size}")
+        for field in ("stroke", "background"):
+            value = getattr(self, field)
+            if value is None and field == "background":
+                continue
+            if not isinstance(value, str):
+                raise TypeError(f"{field} must be a #rrggbb string, got {value!r}")
+            if not _COLOUR.fullmatch(value):
+                raise ValueError(f"{field} must be a #rrggbb colour, got {value!r}")
+            # Equal colours must give equal bytes.
+            object.__setattr__(self, field, value.lower())
+        if not (math.isfinite(self.line_width) and self.line_width >= 0):
+            raise ValueError(f"line_width must be a finite number >= 0, got {self.line_width!r}")
+        if not (math.isfinite(self.padding) and 0 <= self.padding <= 1):
+            raise ValueError(f"padding must be in 0..1, got {self.padding!r}")
+        if self.crop not in ("head", "face"):
+            raise ValueError(f"crop must be 'head' or 'face', got {self.crop!r}")
+
+
+def _fixed(q: int, decimals: int) -> str:
+    """An integer count of 10**-decimals units, written shortest-form."""
+    sign = "-" if q < 0 else ""
+    whole, frac = divmod(abs(q), 10**decimals)
+    if frac == 0:
+        return f"{sign}{whole}"
+    return f"{sign}{whole}.{frac:0{decimals}d}".rstrip("0")
+
+
+def fixed_mm(value: float) -> str:
+    """One coordinate as written in the SVG (the scalar twin of the vectorized writer)."""
+    return _fixed(round(value * 100), 2)
+
+
+def _spell(values: np.ndarray, prefix: np.ndarray) -> bytes:
+    """Each value in mm written to 0.01 mm shortest-form, after its one-byte prefix."""
+    if values.size and not np.abs(values).max() <= _LIMIT_MM:  # also catches NaN
+        raise ValueError(f"stroke coordinates must be finite and within +-{_LIMIT_MM:g} mm")
+    q = np.rint(values * 100).astype(np.intp)
+    a = np.abs(q)
+    # One 8-byte row per number: prefix, sign, "ddd.dd"; a mask picks the bytes to write.
+    chars = _DIGITS.take(a).view(np.uint8).reshape(-1, 8)
+    chars[:, 0] = prefix
+    keep = _DIGITS_KEEP.take(a).view(bool).reshape(-1, 8)
+    keep[:, 1] = q < 0  # q is an integer, so never "-0"
+    return chars[keep].tobytes()
+
+
+def _view_box(box: Box, padding: float) -> tuple[int, int, int]:
+    """(x, y, side) in 0.01 mm: a square centred on the box, rounded outwards to contain it."""
+    half = max(box.width, box.height) * (0.5 + padding)
+    cx, cy = (box.x0 + box.x1) / 2, (box.y0 + box.y1) / 2
+    # Rounding to 1e-6 first keeps float noise (-920.0000000001) from widening the box.
+    x0, y0 = math.floor(round((cx - half) * 100, 6)), math.floor(round((cy - half) * 100, 6))
+    x1, y1 = math.ceil(round((cx + half) * 100, 6)), math.ceil(round((cy + half) * 100, 6))
+    return x0, y0, max(x1 - x0, y1 - y0)
+
+
+def view_box(scene: Scene, options: RenderOptions) -> tuple[float, float, float]:
+    """The SVG's viewBox as (x, y, side) in face millimetres, as written."""
+    x, y, side = _view_box(scene.head if options.crop == "head" else scene.face, options.padding)
+    return x / 100, y / 100, side / 100
+
+
+def _stroke_markup(scene: Scene, line_width: float) -> list[bytes]:
+    """The <path> elements, grouped by stroke width, narrowest first."""
+    strokes = scene.strokes
+    if not strokes:
+        return []
+    width = np.array([s.width for s in strokes], dtype=np.float64) * line_width
+    # Written widths in micrometres; hidden strokes sort last and are cut off.
+    microns = np.where(width > 0, np.maximum(np.rint(width * 1000), 1), np.inf)
+    points, plan = path_points(strokes)
+    row_microns = microns[plan.row_stroke]
+    order = np.argsort(row_microns, kind="stable")
+    row_microns = row_microns[order]
+    shown = int(np.searchsorted(row_microns, np.inf))
+    if shown == 0:
+        return []
+    order, row_microns = order[:shown], row_microns[:shown]
+    group_start = np.flatnonzero(row_microns[1:] != row_microns[:-1]) + 1
+    prefix = np.full((shown, 2), ord(","), dtype=np.uint8)
+    prefix[:, 0] = _ROLE_PREFIX.take(plan.row_role.take(order))
+    prefix[0, 0] = prefix[group_start, 0] = _GROUP_START[0]
+    text = _spell(points[order].reshape(-1), prefix.reshape(-1))
+    chunks = text.replace(_PATH_START, b'"/><path d="M').split(_GROUP_START)[1:]
+    widths = row_microns[np.concatenate([[0], group_start])].astype(np.intp).tolist()
+    out = []
+    for w, chunk in zip(widths, chunks, strict=True):
+        if b"<path" in chunk:
+            out += (_group_open(w), chunk, b'"/></g>')
+        else:
+            out += (_single_open(w), chunk, b'"/>')
+    return out
+
+
+@lru_cache(maxsize=1024)
+def _group_open(microns: int) -> bytes:
+    return b'<g stroke-width="%s"><path d="M' % _fixed(microns, 3).encode()
+
+
+@lru_cache(maxsize=1024)
+def _single_open(microns: int) -> bytes:
+    return b'<path stroke-width="%s" d="M' % _fixed(microns, 3).encode()
+
+
+def _circle(c: Circle) -> bytes:
+    return b'<circle cx="%s" cy="%s" r="%s"' % (
+        fixed_mm(c.center[0]).encode(),
+        fixed_mm(c.center[1]).encode(),
+        fixed_mm(c.radius).encode(),
+    )
+
+
+_SVG_OPEN = b'<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" viewBox="%s %s %s %s">'
+_RECT = b'<rect x="%s" y="%s" width="%s" height="%s" fill="%s"/>'
+_LINES_OPEN = b'<g fill="none" stroke="%s" stroke-linecap="round" stroke-linejoin="round">'
+
+
+def render_svg(scene: Scene, options: RenderOptions = RenderOptions()) -> bytes:
+    """The scene as an SVG document of options.size px square."""
+    box = scene.head if options.crop == "head" else scene.face
+    x, y, side = (_fixed(v, 2).encode() for v in _view_box(box, options.padding))
+    colour = options.stroke.encode()
+    parts = [_SVG_OPEN % (options.size, options.size, x, y, side, side)]
+    if options.background is not None:
+        parts.append(_RECT % (x, y, side, side, options.background.encode()))
+    lines = _stroke_markup(scene, options.line_width)
+    filled = []
+    for c in scene.circles:
+        w = c.width * options.line_width
+        if w <= 0 or c.radius <= 0:
+            continue
+        if c.filled:
+            # A pupil is a disc of its anthropometric radius, whatever the line width.
+            filled.append(_circle(c) + b"/>")
+        else:
+            lines.append(_circle(c) + b' stroke-width="%s"/>' % _fixed(max(round(w * 1000), 1), 3).encode())
+    if lines:
+        parts += (_LINES_OPEN % colour, *lines, b"</g>")
+    if filled:
+        parts += (b'<g fill="%s">' % colour, *filled, b"</g>")
+    parts.append(b"</svg>")
+    return b"".join(parts)
