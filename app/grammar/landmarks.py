@@ -53,6 +53,7 @@ class LandmarkModel:
     rules: tuple[LandmarkRule, ...]
     measurement_names: tuple[str, ...]
     forms: dict[str, Linear]  # "en_l.x" -> form over measurements
+    refs: dict[str, tuple[str, ...]]  # point -> the points its formulas name (the relation's other ends)
     A: np.ndarray  # (2P, M)
     b: np.ndarray  # (2P,)
 
@@ -84,8 +85,10 @@ def compile_rules(rules: list[LandmarkRule], measurement_names: tuple[str, ...],
     known_m = set(measurement_names)
     bilateral = {r.base for r in rules if r.side}
     forms: dict[str, Linear] = {}
+    refs: dict[str, set[str]] = {}
     seen: set[str] = set()
     for r in rules:
+        refs[r.point] = set()
         if r.point in seen:
             raise LandmarkError(f"{source}: point {r.point} is defined twice")
 
@@ -101,6 +104,7 @@ def compile_rules(rules: list[LandmarkRule], measurement_names: tuple[str, ...],
                 key = f"{point}.{axis}"
                 if key not in forms:
                     raise FormulaError(f"point {point!r} is not defined above this row")
+                refs[r.point].add(point)
                 return forms[key]
             if name not in known_m:
                 raise FormulaError(f"unknown measurement {name!r}")
@@ -122,7 +126,8 @@ def compile_rules(rules: list[LandmarkRule], measurement_names: tuple[str, ...],
             for m, c in form.coef.items():
                 A[2 * i + k, col[m]] = c
             b[2 * i + k] = form.const
-    return LandmarkModel(names, tuple(rules), measurement_names, forms, A, b)
+    frozen_refs = {p: tuple(sorted(v - {p})) for p, v in refs.items()}
+    return LandmarkModel(names, tuple(rules), measurement_names, forms, frozen_refs, A, b)
 
 
 def load_landmarks(path: Path = DATA_DIR / "landmarks.csv") -> LandmarkModel:

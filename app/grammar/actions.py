@@ -1,0 +1,226 @@
+"""Action-unit rules as data: paper Table 3.14 (and the refined rule set) compiled to arrays.
+
+Each rule moves one control point on one axis by a fraction alpha of a span measured on the
+neutral face (the envelope of Figure 3.3, Equation 3.2):
+
+    envelope: PE = PN + alpha * I * |span|
+    slide:    PE = PN + alpha * (I - 1) * |span|   (wrinkles slide into place as I -> 1)
+
+Rule files keep Table 3.14's own convention so each row can be checked against the print:
+y points UP and "e" (esquerda) is the subject's left, drawn on the image's right (+x). The
+loader converts y once to face space (y down). Spans are absolute values, as Equation 3.2
+writes them; with that reading every unit moves the way FACS describes (see the tests).
+
+A rule's unit is a single AU ("12") or a combination ("1+2", "1+4", "1+2+4"). A combination
+acts only when all its units act, at the intensity of the weakest, and only the most
+specific combination present acts (1+2+4 supersedes 1+2 and 1+4): each is the paper's
+correction for muscles that interact.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from app.grammar.emotions import load_action_unit_numbers
+from app.grammar.landmarks import landmark_model
+from app.grammar.norms import DATA_DIR
+
+RULE_COLUMNS = ("au", "target", "axis", "alpha", "span", "form", "row", "note")
+FORMS = ("envelope", "slide")
+
+
+class RuleError(ValueError):
+    """A rule file is malformed; the message names the file and the rows."""
+
+
+@dataclass(frozen=True)
+class Rule:
+    units: tuple[int, ...]
+    target: str
+    axis: str
+    alpha: float  # as printed (y up)
+    span: str
+    form: str
+    row: str
+    note: str
+
+
+@dataclass(frozen=True)
+class Span:
+    name: str
+    a: str
+    b: str
+    axis: str
+    description: str
+
+
+@dataclass(frozen=True)
+class RuleSet:
+    """A compiled rule set: `displacement(neutral, intensities)` -> (P, 2) offsets in face space."""
+
+    id: str
+    version: str
+    label: str
+    prototypes: dict[str, str]
+    rules: tuple[Rule, ...]
+    units: tuple[tuple[int, ...], ...]  # distinct rule units in first-appearance order
+    _target: np.ndarray
+    _axis: np.ndarray
+    _coef: np.ndarray  # alpha with y flipped to face space
+    _span_a: np.ndarray
+    _span_b: np.ndarray
+    _span_axis: np.ndarray
+    _unit: np.ndarray  # index into `units`
+    _slide: np.ndarray  # bool
+
+    def unit_intensities(self, vector: Mapping[int, float]) -> np.ndarray:
+        """Each rule unit's intensity: single units read the vector, combinations the weakest member."""
+        active = {au for au, v in vector.items() if v > 0.0}
+        combos = [u for u in self.units if len(u) > 1 and set(u) <= active]
+        superseded = {u for u in combos for v in combos if u != v and set(u) < set(v)}
+        out = np.zeros(len(self.units))
+        for i, unit in enumerate(self.units):
+            if len(unit) == 1:
+                out[i] = vector.get(unit[0], 0.0)
+            elif unit in combos and unit not in superseded:
+                out[i] = min(vector[au] for au in unit)
+        return out
+
+    def applied_units(self, vector: Mapping[int, float]) -> list[str]:
+        """The rule units that act for this vector, in FACS notation."""
+        levels = self.unit_intensities(vector)
+        return ["+".join(map(str, u)) for u, v in zip(self.units, levels) if v > 0.0]
+
+    def displacement(self, neutral: np.ndarray, vector: Mapping[int, float]) -> np.ndarray:
+        level = self.unit_intensities(vector)[self._unit]
+        span = np.abs(neutral[self._span_a, self._span_axis] - neutral[self._span_b, self._span_axis])
+        # A wrinkle that is absent has no position to slide from: slides act only while I > 0.
+        factor = np.where(self._slide, np.where(level > 0.0, level - 1.0, 0.0), level)
+        out = np.zeros_like(neutral)
+        np.add.at(out, (self._target, self._axis), self._coef * factor * span)
+        return out
+
+
+def load_spans(path: Path = DATA_DIR / "spans.csv") -> dict[str, Span]:
+    """Spans by name; a bilateral span (`brow_x`) expands to `brow_x_l` and `brow_x_r`."""
+    points = set(landmark_model().names)
+    spans: dict[str, Span] = {}
+
+    def point(base: str, sfx: str, line: int) -> str:
+        for name in (base + sfx, base):
+            if name in points:
+                return name
+        raise RuleError(f"{path.name} row {line}: unknown point {base!r}")
+
+    with open(path, newline="", encoding="utf-8") as f:
+        for line, row in enumerate(csv.DictReader(f), start=2):
+            for sfx in ("_l", "_r") if row["sides"] == "both" else ("",):
+                name = row["span"] + sfx
+                spans[name] = Span(name, point(row["a"], sfx, line), point(row["b"], sfx, line),
+                                   row["axis"], row["description"])
+    return spans
+
+
+def _parse_units(text: str, known: tuple[int, ...]) -> tuple[int, ...] | None:
+    try:
+        units = tuple(int(t) for t in text.split("+"))
+    except ValueError:
+        return None
+    if not units or any(u not in known for u in units) or len(set(units)) != len(units):
+        return None
+    return units
+
+
+def read_rules(path: Path, points: tuple[str, ...], spans: Mapping[str, Span]) -> list[Rule]:
+    known = load_action_unit_numbers()
+    problems: list[str] = []
+    rules: list[Rule] = []
+    seen: set[tuple] = set()
+    with open(path, newline="", encoding="utf-8") as f:
+        reader = csv.DictReader(f)
+        missing = [c for c in RULE_COLUMNS if c not in (reader.fieldnames or [])]
+        if missing:
+            raise RuleError(f"{path.name}: missing column(s) {', '.join(missing)}")
+        for line, row in enumerate(reader, start=2):
+            where = f"{path.name} row {line}"
+            units = _parse_units(row["au"].strip(), known)
+            if units is None:
+                problems.append(f"{where}: unknown action unit {row['au']!r}; "
+                                f"expected one of {', '.join(map(str, known))} or a combination like 1+2")
+                continue
+            target, axis, form, span = row["target"].strip(), row["axis"].strip(), row["form"].strip(), row["span"].strip()
+            try:
+                alpha = float(row["alpha"])
+            except ValueError:
+                alpha = math.nan
+            for ok, message in ((target in points, f"unknown target point {target!r}"),
+                                (axis in ("x", "y"), f"axis must be x or y, got {axis!r}"),
+                                (form in FORMS, f"form must be one of {', '.join(FORMS)}, got {form!r}"),
+                                (span in spans, f"unknown span {span!r}"),
+                                (math.isfinite(alpha), f"alpha {row['alpha']!r} is not a number"),
+                                (bool(row["row"].strip()), "every rule must name its Table 3.14 row or its source")):
+                if not ok:
+                    problems.append(f"{where}: {message}")
+            key = (units, target, axis, form)
+            if key in seen:
+                problems.append(f"{where}: duplicate rule for unit {row['au']} on {target}.{axis}")
+            seen.add(key)
+            rules.append(Rule(units, target, axis, alpha, span, form, row["row"].strip(), row["note"].strip()))
+    if problems:
+        raise RuleError("invalid action-unit rules:\n" + "\n".join(problems))
+    return rules
+
+
+def compile_ruleset(meta: Mapping, rules: list[Rule], spans: Mapping[str, Span]) -> RuleSet:
+    names = landmark_model().names
+    idx = {n: i for i, n in enumerate(names)}
+    units: list[tuple[int, ...]] = []
+    for r in rules:
+        if r.units not in units:
+            units.append(r.units)
+    ax = {"x": 0, "y": 1}
+    return RuleSet(
+        id=meta["id"], version=str(meta["version"]), label=meta["label"], prototypes=dict(meta["prototypes"]),
+        rules=tuple(rules), units=tuple(units),
+        _target=np.array([idx[r.target] for r in rules], dtype=np.intp),
+        _axis=np.array([ax[r.axis] for r in rules], dtype=np.intp),
+        _coef=np.array([r.alpha * (-1.0 if r.axis == "y" else 1.0) for r in rules]),
+        _span_a=np.array([idx[spans[r.span].a] for r in rules], dtype=np.intp),
+        _span_b=np.array([idx[spans[r.span].b] for r in rules], dtype=np.intp),
+        _span_axis=np.array([ax[spans[r.span].axis] for r in rules], dtype=np.intp),
+        _unit=np.array([units.index(r.units) for r in rules], dtype=np.intp),
+        _slide=np.array([r.form == "slide" for r in rules], dtype=bool),
+    )
+
+
+@dataclass(frozen=True)
+class RuleSets:
+    rulesets: dict[str, RuleSet]
+    default: str
+    spans: dict[str, Span]
+
+
+def load_rulesets(path: Path = DATA_DIR / "rulesets.json") -> RuleSets:
+    doc = json.loads(path.read_text(encoding="utf-8"))
+    spans = load_spans()
+    points = landmark_model().names
+    out = {}
+    for meta in doc["rulesets"]:
+        rules = read_rules(path.parent / meta["rules"], points, spans)
+        out[meta["id"]] = compile_ruleset(meta, rules, spans)
+    if doc["default"] not in out:
+        raise RuleError(f"{path.name}: default rule set {doc['default']!r} is not defined")
+    return RuleSets(out, doc["default"], spans)
+
+
+@lru_cache(maxsize=1)
+def rulesets() -> RuleSets:
+    return load_rulesets()

@@ -1,0 +1,141 @@
+"""Expressions: an identity's neutral control points moved by action units (paper section 3.3).
+
+`express(identity, spec)` resolves what the face should show (an emotion at an intensity,
+a blend, an action-unit vector on top, an EMFACS variant), derives the grammar's parse graph
+for it (the context - the acting units - chooses the part variants), and moves the points:
+
+    neutral --(rule set: Table 3.14 envelope rules x intensity)--> features
+            --(attachments: wrinkles move with their parts)----> wrinkles
+            --(wrinkle slide rules)-----------------------------> expressed points
+
+Wrinkle strokes fade in: their width goes from 0 to the normal width as the intensity of
+the unit that causes them rises (section 3.3.1). Intensity 0 is exactly the neutral face.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from app.grammar.actions import RuleSet, rulesets
+from app.grammar.andor import ParseGraph
+from app.grammar.emotions import ExpressionError, emotion_catalogue, merge_max, scale
+from app.grammar.face_model import Curve, face_model
+from app.grammar.identity import Identity
+from app.grammar.seeding import Streams
+
+LINE_WIDTH_MM = 1.0  # the drawing's standard stroke; wrinkles reach it at full intensity (section 3.3.1)
+
+
+@dataclass(frozen=True)
+class ExpressionSpec:
+    emotion: str = "neutral"
+    intensity: float = 100.0  # 0-100, scales the emotion or blend
+    variant: str | None = None  # None: the rule set's prototype; "random": drawn by the seed; or an id
+    blend: Mapping[str, float] | None = None  # emotion -> weight 0-100 (replaces `emotion`)
+    aus: Mapping[int, float] | None = None  # extra units 0-1, on top (the larger value wins)
+    ruleset: str | None = None
+
+
+@dataclass(frozen=True)
+class ExpressedFace:
+    identity: Identity
+    spec: ExpressionSpec
+    ruleset: RuleSet
+    face_type: str
+    variants: dict[str, str]  # emotion -> EMFACS variant id
+    vector: dict[int, float]  # the final action-unit intensities, 0-1
+    applied_units: list[str]  # rule units that acted ("1", "1+2", ...)
+    points: np.ndarray  # (P, 2) expressed positions
+    parse_graph: ParseGraph
+    curves: list[Curve]
+    widths: dict[str, float] = field(default_factory=dict)  # curve -> stroke width (mm)
+
+    def point(self, name: str) -> tuple[float, float]:
+        x, y = self.points[self.identity.names.index(name)]
+        return float(x), float(y)
+
+
+def ruleset(ruleset_id: str | None) -> RuleSet:
+    rs = rulesets()
+    key = rs.default if ruleset_id is None else ruleset_id
+    if key not in rs.rulesets:
+        raise ExpressionError(f"unknown rule set {ruleset_id!r}; expected one of: {', '.join(rs.rulesets)}")
+    return rs.rulesets[key]
+
+
+def _pick_variant(emotion: str, requested: str | None, rules: RuleSet, streams: Streams) -> str:
+    variants = emotion_catalogue().emotions[emotion].variants
+    if requested is None:
+        return rules.prototypes[emotion]
+    if requested == "random":
+        # The same stream name the grammar's variant OR node would read.
+        ids = list(variants)
+        u = streams.uniform(f"or:variant:{emotion}")
+        return ids[min(int(u * len(ids)), len(ids) - 1)]
+    emotion_catalogue().variant(emotion, requested)  # raises with the allowed ids
+    return requested
+
+
+def resolve(spec: ExpressionSpec, rules: RuleSet, streams: Streams) -> tuple[str, dict[str, str], dict[int, float]]:
+    """(face type, variants used, action-unit vector) for a spec."""
+    cat = emotion_catalogue()
+    if not 0.0 <= spec.intensity <= 100.0:
+        raise ExpressionError(f"intensity {spec.intensity!r} is out of range; expected 0-100")
+    factor = spec.intensity / 100.0
+    if spec.blend:
+        weights = {cat.resolve(e): w for e, w in spec.blend.items()}
+        variants = {e: _pick_variant(e, None if spec.variant is None else "random" if spec.variant == "random"
+                                     else spec.variant, rules, streams) for e in weights}
+        parts = [scale(cat.emotions[e].variants[variants[e]].vector, w / 100.0 * factor) for e, w in weights.items()]
+        face_type = max(weights, key=lambda e: weights[e])  # ties: the first named
+        vector = merge_max(*parts)
+    else:
+        face_type = cat.resolve(spec.emotion)
+        variants = {face_type: _pick_variant(face_type, spec.variant, rules, streams)}
+        vector = scale(cat.emotions[face_type].variants[variants[face_type]].vector, factor)
+    if spec.aus:
+        vector = merge_max(vector, spec.aus)
+    return face_type, variants, {au: v for au, v in vector.items() if v > 0.0}
+
+
+def express(identity: Identity, spec: ExpressionSpec = ExpressionSpec()) -> ExpressedFace:
+    rules = ruleset(spec.ruleset)
+    streams = Streams(identity.seed)
+    face_type, variants, vector = resolve(spec, rules, streams)
+    model = face_model()
+    pg = model.derive(face_type, variants[face_type], frozenset(vector), streams)
+    curves = model.curves_of(pg)
+    neutral = identity.neutral
+    delta = model.attachments.follow(rules.displacement(neutral, vector))
+    widths = {c.name: _width(c, vector) for c in curves}
+    return ExpressedFace(identity, spec, rules, face_type, variants, vector, rules.applied_units(vector),
+                         neutral + delta, pg, curves, widths)
+
+
+def _width(curve: Curve, vector: Mapping[int, float]) -> float:
+    if curve.kind != "wrinkle":
+        return LINE_WIDTH_MM
+    return LINE_WIDTH_MM * min(1.0, max((vector.get(au, 0.0) for au in curve.fades_with), default=0.0))
+
+
+def transition(identity: Identity, start: ExpressionSpec, end: ExpressionSpec, steps: int) -> list[ExpressedFace]:
+    """`steps` faces from `start` to `end` through neutral (paper section 3.3.1).
+
+    The first half lowers `start`'s intensity to 0, the second raises `end`'s from 0; the
+    middle frame is the neutral face. Frames are evenly spaced in intensity.
+    """
+    if steps < 2:
+        raise ExpressionError(f"a transition needs at least 2 steps, got {steps}")
+    t = np.linspace(0.0, 2.0, steps)
+    frames = []
+    for ti in t:
+        source, k = (start, 1.0 - ti) if ti <= 1.0 else (end, ti - 1.0)
+        frames.append(express(identity, _at(source, source.intensity * k)))
+    return frames
+
+
+def _at(spec: ExpressionSpec, intensity: float) -> ExpressionSpec:
+    return ExpressionSpec(spec.emotion, float(intensity), spec.variant, spec.blend, spec.aus, spec.ruleset)
