@@ -143,7 +143,7 @@ def sex_specific(rows, sex):
 
 
 def brow_height(rows, sex):
-    r = [x for x in rows if x["measurement"] == "eyebrow: brow lower margin above lateral canthus"][0]
+    r = next(x for x in rows if x["measurement"] == "eyebrow: brow lower margin above lateral canthus")
     mean = float(r["mean_mm"])
     return row(sex, "n_se", mean, round(mean * 0.10, 2), r["n"], r["method"], "inferred",
                r["status"] + " (inferred)", r["source"],

@@ -99,6 +99,16 @@ class RuleSet:
         levels = self.unit_intensities(vector)
         return ["+".join(map(str, u)) for u, v in zip(self.units, levels) if v > 0.0]
 
+    def largest_shift(self, neutral: np.ndarray, point: int, axis: int) -> float:
+        """The largest displacement any single rule unit at full intensity gives one coordinate."""
+        hit = (self._target == point) & (self._axis == axis) & ~self._slide
+        if not hit.any():
+            return 0.0
+        span = np.abs(neutral[self._span_a[hit], self._span_axis[hit]] - neutral[self._span_b[hit], self._span_axis[hit]])
+        per_unit = np.zeros(len(self.units))
+        np.add.at(per_unit, self._unit[hit], self._coef[hit] * span)
+        return float(per_unit.max())
+
     def displacement(self, neutral: np.ndarray, vector: Mapping[int, float]) -> np.ndarray:
         level = self.unit_intensities(vector)[self._unit]
         span = np.abs(neutral[self._span_a, self._span_axis] - neutral[self._span_b, self._span_axis])

@@ -57,6 +57,9 @@ class ExpressedFace:
         x, y = self.points[self.identity.names.index(name)]
         return float(x), float(y)
 
+    def curve(self, name: str) -> Curve:
+        return face_model().curves[name]
+
 
 def ruleset(ruleset_id: str | None) -> RuleSet:
     rs = rulesets()

@@ -73,7 +73,7 @@ def _to_unit(bits: np.ndarray) -> np.ndarray:
 class Streams:
     """The named random streams of one face."""
 
-    __slots__ = ("seed", "_seed_mix")
+    __slots__ = ("_seed_mix", "seed")
 
     def __init__(self, seed: int | str) -> None:
         self.seed = normalize_seed(seed)

@@ -30,6 +30,9 @@ class Circle:
     radius: float
     filled: bool = True
     width: float = 1.0
+    # A closed outline the disc is clipped to, as cubic Bezier segments (k, 4, 2): the eye's
+    # opening, so lids that close over the iris hide it.
+    clip: np.ndarray | None = None
 
 
 @dataclass(frozen=True)

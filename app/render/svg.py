@@ -11,8 +11,13 @@ intensity or seed away. Its shape is fixed:
       <path stroke-width="w" d="..."/>                  (a width used by one stroke only)
       <circle ... stroke-width="w"/>                    (open circles)
     </g>
-    <g fill=stroke colour><circle .../>...</g>           (filled circles)
+    <defs><clipPath id="k..."><path d="M..C..Z"/></clipPath>...</defs>   (eye openings)
+    <g fill=stroke colour><circle [clip-path="url(#k...)"] .../>...</g>   (filled circles)
     </svg>
+
+A clip path's id is "k" and 12 hex digits of a hash of its own path data: it says nothing
+about the face, and two faces inlined in one page can share an id only when their clip
+outlines are identical, in which case either definition draws the same.
 
 Numbers are face millimetres rounded to 0.01 mm (0.08 px at 2048 px for a head), stroke
 widths to 0.001 mm, written shortest-form: no trailing zeros or bare point, never "-0"
@@ -33,6 +38,7 @@ path markup through one bytes.replace, and one bytes.split cuts the width groups
 
 from __future__ import annotations
 
+import hashlib
 import math
 import re
 from dataclasses import dataclass
@@ -199,6 +205,17 @@ def _single_open(microns: int) -> bytes:
     return b'<path stroke-width="%s" d="M' % _fixed(microns, 3).encode()
 
 
+def _clip_path(segments: np.ndarray) -> tuple[bytes, bytes]:
+    """(id, <clipPath> element) for a closed outline given as Bezier segments."""
+    pts = np.concatenate([segments[:1, 0], segments[:, 1:].reshape(-1, 2)]).reshape(-1)
+    prefix = np.full(pts.size, ord(","), dtype=np.uint8)
+    prefix[0::2] = ord(" ")
+    prefix[0], prefix[2::6] = ord("M"), ord("C")
+    d = _spell(pts, prefix) + b"Z"
+    ident = b"k" + hashlib.blake2b(d, digest_size=6).hexdigest().encode()
+    return ident, b'<clipPath id="%s"><path d="%s"/></clipPath>' % (ident, d)
+
+
 def _circle(c: Circle) -> bytes:
     return b'<circle cx="%s" cy="%s" r="%s"' % (
         fixed_mm(c.center[0]).encode(),
@@ -221,18 +238,25 @@ def render_svg(scene: Scene, options: RenderOptions = RenderOptions()) -> bytes:
     if options.background is not None:
         parts.append(_RECT % (x, y, side, side, options.background.encode()))
     lines = _stroke_markup(scene, options.line_width)
-    filled = []
+    filled, clips = [], {}
     for c in scene.circles:
         w = c.width * options.line_width
         if w <= 0 or c.radius <= 0:
             continue
         if c.filled:
             # A pupil is a disc of its anthropometric radius, whatever the line width.
-            filled.append(_circle(c) + b"/>")
+            if c.clip is None:
+                filled.append(_circle(c) + b"/>")
+            else:
+                ident, element = _clip_path(c.clip)
+                clips[ident] = element
+                filled.append(_circle(c) + b' clip-path="url(#%s)"/>' % ident)
         else:
             lines.append(_circle(c) + b' stroke-width="%s"/>' % _fixed(max(round(w * 1000), 1), 3).encode())
     if lines:
         parts += (_LINES_OPEN % colour, *lines, b"</g>")
+    if clips:
+        parts += (b"<defs>", *clips.values(), b"</defs>")
     if filled:
         parts += (b'<g fill="%s">' % colour, *filled, b"</g>")
     parts.append(b"</svg>")
