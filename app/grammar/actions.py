@@ -83,20 +83,15 @@ class RuleSet:
 
     def unit_intensities(self, vector: Mapping[int, float]) -> np.ndarray:
         """Each rule unit's intensity: single units read the vector, combinations the weakest member."""
-        active = {au for au, v in vector.items() if v > 0.0}
-        combos = [u for u in self.units if len(u) > 1 and set(u) <= active]
-        superseded = {u for u in combos for v in combos if u != v and set(u) < set(v)}
-        out = np.zeros(len(self.units))
-        for i, unit in enumerate(self.units):
-            if len(unit) == 1:
-                out[i] = vector.get(unit[0], 0.0)
-            elif unit in combos and unit not in superseded:
-                out[i] = min(vector[au] for au in unit)
-        return out
+        active = frozenset(au for au, v in vector.items() if v > 0.0)
+        out = [vector.get(u[0], 0.0) if len(u) == 1 else 0.0 for u in self.units]
+        for i in _acting_combinations(self.units, active):
+            out[i] = min(vector[au] for au in self.units[i])
+        return np.array(out)
 
-    def applied_units(self, vector: Mapping[int, float]) -> list[str]:
+    def applied_units(self, vector: Mapping[int, float], levels: np.ndarray | None = None) -> list[str]:
         """The rule units that act for this vector, in FACS notation."""
-        levels = self.unit_intensities(vector)
+        levels = self.unit_intensities(vector) if levels is None else levels
         return ["+".join(map(str, u)) for u, v in zip(self.units, levels) if v > 0.0]
 
     def largest_shift(self, neutral: np.ndarray, point: int, axis: int) -> float:
@@ -109,14 +104,22 @@ class RuleSet:
         np.add.at(per_unit, self._unit[hit], self._coef[hit] * span)
         return float(per_unit.max())
 
-    def displacement(self, neutral: np.ndarray, vector: Mapping[int, float]) -> np.ndarray:
-        level = self.unit_intensities(vector)[self._unit]
+    def displacement(self, neutral: np.ndarray, vector: Mapping[int, float],
+                     levels: np.ndarray | None = None) -> np.ndarray:
+        level = (self.unit_intensities(vector) if levels is None else levels)[self._unit]
         span = np.abs(neutral[self._span_a, self._span_axis] - neutral[self._span_b, self._span_axis])
         # A wrinkle that is absent has no position to slide from: slides act only while I > 0.
         factor = np.where(self._slide, np.where(level > 0.0, level - 1.0, 0.0), level)
         out = np.zeros_like(neutral)
         np.add.at(out, (self._target, self._axis), self._coef * factor * span)
         return out
+
+
+@lru_cache(maxsize=1024)
+def _acting_combinations(units: tuple[tuple[int, ...], ...], active: frozenset[int]) -> tuple[int, ...]:
+    """Indices of the combination units present whose units all act, minus the superseded ones."""
+    present = [i for i, u in enumerate(units) if len(u) > 1 and active.issuperset(u)]
+    return tuple(i for i in present if not any(set(units[i]) < set(units[j]) for j in present))
 
 
 def load_spans(path: Path = DATA_DIR / "spans.csv") -> dict[str, Span]:

@@ -109,12 +109,12 @@ def express(identity: Identity, spec: ExpressionSpec = ExpressionSpec()) -> Expr
     streams = Streams(identity.seed)
     face_type, variants, vector = resolve(spec, rules, streams)
     model = face_model()
-    pg = model.derive(face_type, variants[face_type], frozenset(vector), streams)
-    curves = model.curves_of(pg)
+    pg, curves = model.derive_with_curves(face_type, variants[face_type], frozenset(vector), streams)
     neutral = identity.neutral
-    delta = model.attachments.follow(rules.displacement(neutral, vector))
-    widths = {c.name: _width(c, vector) for c in curves}
-    return ExpressedFace(identity, spec, rules, face_type, variants, vector, rules.applied_units(vector),
+    levels = rules.unit_intensities(vector)
+    delta = model.attachments.follow(rules.displacement(neutral, vector, levels))
+    widths = {c.name: LINE_WIDTH_MM if c.kind != "wrinkle" else _width(c, vector) for c in curves}
+    return ExpressedFace(identity, spec, rules, face_type, variants, vector, rules.applied_units(vector, levels),
                          neutral + delta, pg, curves, widths)
 
 

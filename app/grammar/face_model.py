@@ -71,17 +71,23 @@ class FaceModel:
     _cache: dict = field(default_factory=dict, repr=False)
 
     def derive(self, face_type: str, variant: str, active_aus: frozenset[int], streams: Streams) -> ParseGraph:
-        """The parse graph of a face; derivations that draw nothing at random are cached."""
-        facts = frozenset({f"emotion:{face_type}", *(f"AU{a}" for a in active_aus)})
-        choices = {f"variant:{face_type}": f"variant:{face_type}:{variant}"}
-        key = (facts, face_type, variant)
+        """The parse graph of a face."""
+        return self.derive_with_curves(face_type, variant, active_aus, streams)[0]
+
+    def derive_with_curves(self, face_type: str, variant: str, active_aus: frozenset[int],
+                           streams: Streams) -> tuple[ParseGraph, list[Curve]]:
+        """The parse graph and the curves it draws; derivations that draw nothing at random are cached."""
+        key = (face_type, variant, active_aus)
         cached = self._cache.get(key)
         if cached is not None:
             return cached
+        facts = frozenset({f"emotion:{face_type}", *(f"AU{a}" for a in active_aus)})
+        choices = {f"variant:{face_type}": f"variant:{face_type}:{variant}"}
         pg = self.grammar.derive(streams, facts=facts, choices=choices)
+        out = (pg, self.curves_of(pg))
         if all(c.how != "chance" for c in pg.choices) and len(self._cache) < 4096:
-            self._cache[key] = pg
-        return pg
+            self._cache[key] = out
+        return out
 
     def curves_of(self, pg: ParseGraph) -> list[Curve]:
         return [c for c in self.curves.values() if pg.contains(f"curve:{c.name}")]

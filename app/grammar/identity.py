@@ -7,7 +7,7 @@ its face across every expression (the tests pin this).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
@@ -32,6 +32,8 @@ class Identity:
     measurements: dict[str, float]
     names: tuple[str, ...]  # landmark names, subject's left = "_l"
     neutral: np.ndarray  # (P, 2) mm, origin at the vertex, y down
+    # Per-identity values that later stages derive once (e.g. the drawing's frame per rule set).
+    memo: dict = field(default_factory=dict, compare=False, repr=False)
 
     @property
     def sex(self) -> str:

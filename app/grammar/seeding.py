@@ -65,6 +65,14 @@ def _splitmix64(z: np.ndarray) -> np.ndarray:
         return z ^ (z >> np.uint64(31))
 
 
+def _splitmix64_int(z: int) -> int:
+    """The scalar twin of `_splitmix64`, in Python integers (faster for one value)."""
+    z = (z + 0x9E3779B97F4A7C15) & 0xFFFFFFFFFFFFFFFF
+    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & 0xFFFFFFFFFFFFFFFF
+    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & 0xFFFFFFFFFFFFFFFF
+    return z ^ (z >> 31)
+
+
 def _to_unit(bits: np.ndarray) -> np.ndarray:
     # 53 high bits -> [0, 1); +0.5 ulp keeps values strictly inside (0, 1) for inverse CDFs.
     return ((bits >> np.uint64(11)).astype(np.float64) + 0.5) * (1.0 / 9007199254740992.0)
@@ -77,7 +85,7 @@ class Streams:
 
     def __init__(self, seed: int | str) -> None:
         self.seed = normalize_seed(seed)
-        self._seed_mix = _splitmix64(np.array([self.seed], dtype=np.uint64))[0]
+        self._seed_mix = np.uint64(_splitmix64_int(self.seed))
 
     def uniforms_for_keys(self, keys: np.ndarray, index: int = 0) -> np.ndarray:
         """The `index`-th uniform in (0, 1) of each stream whose key is given (vectorized)."""
@@ -95,9 +103,10 @@ class Streams:
         return _to_unit(z)
 
     def uniform(self, name: str, index: int = 0) -> float:
-        """One uniform in (0, 1) from the named stream."""
-        key = np.array([stream_key(name)], dtype=np.uint64)
-        return float(self.uniforms_for_keys(key, index)[0])
+        """One uniform in (0, 1) from the named stream (equal to `uniforms_for_keys`)."""
+        z = _splitmix64_int(stream_key(name) ^ int(self._seed_mix))
+        z = _splitmix64_int((z + index * 0x9E3779B97F4A7C15) & 0xFFFFFFFFFFFFFFFF)
+        return ((z >> 11) + 0.5) * (1.0 / 9007199254740992.0)
 
     def generator(self, name: str) -> np.random.Generator:
         """A NumPy Generator for the named stream, for choices that need a full generator."""

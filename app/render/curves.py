@@ -2,36 +2,66 @@
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
+from app.grammar.emotions import emotion_catalogue
 from app.grammar.expression import ExpressedFace
+from app.grammar.face_model import face_model
 from app.render.scene import Box, Circle, Scene, Stroke
-from app.render.splines import to_bezier
+from app.render.splines import bezier_matrix, to_bezier
 
 FACE_MARGIN_MM = 6.0
+
+
+@lru_cache(maxsize=256)
+def _layout(names: tuple[str, ...]) -> tuple[np.ndarray, tuple[tuple[int, int], ...]]:
+    """All curves' point indices in one array, and each curve's slice of it."""
+    curves = [face_model().curves[n] for n in names]
+    bounds, start = [], 0
+    for c in curves:
+        bounds.append((start, start + len(c.index)))
+        start += len(c.index)
+    return np.concatenate([c.index for c in curves]), tuple(bounds)
+
+
+@lru_cache(maxsize=1)
+def _eye_outline_matrix() -> np.ndarray:
+    """Linear map from an eye's (en, ps, ex, pi) to its opening's closed Bezier outline."""
+    upper = bezier_matrix(3, False)  # (2, 4, 3) over (en, ps, ex)
+    lower = bezier_matrix(3, False)  # over (en, pi, ex)
+    out = np.zeros((4, 4, 4))
+    out[:2, :, :3] = upper
+    rev = lower[::-1, ::-1]  # ex -> en
+    out[2:, :, 0], out[2:, :, 2], out[2:, :, 3] = rev[:, :, 0], rev[:, :, 2], rev[:, :, 1]
+    return out
+
+
+def _eye_opening(face: ExpressedFace, side: str) -> np.ndarray:
+    """The closed outline between the eye's upper and lower curves (en -> ex -> en)."""
+    names = face.identity.names
+    idx = [names.index(f"{p}{side}") for p in ("en", "ps", "ex", "pi")]
+    return np.einsum("skn,nd->skd", _eye_outline_matrix(), face.points[idx])
 
 
 def build_scene(face: ExpressedFace) -> Scene:
     strokes: list[Stroke] = []
     circles: list[Circle] = []
     radius = face.identity.measurements["pupil_r"]
-    for curve in face.curves:
-        pts = face.points[curve.index]
-        width = face.widths[curve.name]
+    index, bounds = _layout(tuple(c.name for c in face.curves))
+    points = face.points[index]
+    widths = face.widths
+    for curve, (a, b) in zip(face.curves, bounds):
+        pts = points[a:b]
         if curve.kind == "pupil":
             clip = _eye_opening(face, curve.name.removeprefix("pupil"))
-            circles.append(Circle(curve.name, (float(pts[0, 0]), float(pts[0, 1])), radius, True, width, clip))
+            circles.append(Circle(curve.name, (float(pts[0, 0]), float(pts[0, 1])), radius, True,
+                                  widths[curve.name], clip))
         else:
-            strokes.append(Stroke(curve.name, pts, curve.closed, width, curve.kind))
+            strokes.append(Stroke(curve.name, pts, curve.closed, widths[curve.name], curve.kind))
     head = _head_box(face)
-    return Scene(tuple(strokes), tuple(circles), head, _face_box(face, head))
-
-
-def _eye_opening(face: ExpressedFace, side: str) -> np.ndarray:
-    """The closed outline between the eye's upper and lower curves (en -> ex -> en)."""
-    upper = to_bezier(face.points[face.curve(f"eye_upper{side}").index], False)
-    lower = to_bezier(face.points[face.curve(f"eye_lower{side}").index], False)
-    return np.concatenate([upper, lower[::-1, ::-1]])
+    return Scene(tuple(strokes), tuple(circles), head, _face_box(face))
 
 
 def _bounds(points: np.ndarray) -> Box:
@@ -49,25 +79,43 @@ def _contour_box(face: ExpressedFace, points: np.ndarray) -> Box:
     return _bounds(to_bezier(points[contour.index], True).reshape(-1, 2))
 
 
-def _head_box(face: ExpressedFace) -> Box:
-    """The neutral head, lengthened by the rule set's largest single jaw drop.
+def _jaw_drop(face: ExpressedFace) -> float:
+    """How far the chin drops in the rule set's most open prototype emotion at full intensity."""
+    cat = emotion_catalogue()
+    neutral, gn = face.identity.neutral, face.identity.names.index("gn")
+    drops = [face.ruleset.displacement(neutral, cat.emotions[e].variants[v].vector)[gn, 1]
+             for e, v in face.ruleset.prototypes.items()]
+    return max(0.0, *drops)
 
-    Every expression of one identity under one rule set gets the same frame, so a series of
-    stimuli shows the character at one size and place; a face that still leaves the frame
-    (several jaw units at once) widens only its own frame.
+
+def _head_box(face: ExpressedFace) -> Box:
+    """The neutral head, lengthened by the chin drop of the rule set's prototype emotions.
+
+    Every prototype expression of one identity under one rule set gets the same frame, so a
+    stimulus series shows the character at one size and place; a face whose jaw drops
+    farther (AU27, or units combined by hand) widens only its own frame.
     """
-    neutral = face.identity.neutral
-    box = _contour_box(face, neutral)
-    drop = face.ruleset.largest_shift(neutral, face.identity.names.index("gn"), 1)
-    box = Box(box.x0, box.y0, box.x1, box.y1 + max(drop, 0.0))
+    key = ("head-frame", face.ruleset.id)
+    box = face.identity.memo.get(key)
+    if box is None:
+        box = _contour_box(face, face.identity.neutral)
+        box = face.identity.memo[key] = Box(box.x0, box.y0, box.x1, box.y1 + _jaw_drop(face))
     return _union(box, _contour_box(face, face.points))
 
 
-def _face_box(face: ExpressedFace, head: Box) -> Box:
-    """Brows to chin and cheek to cheek: the crop for "face only", framed like the head."""
-    ident = face.identity
-    zy = abs(ident.point("zy_l")[0])
-    # From the hairline (the forehead lines of AU1/AU2 belong to the face) to the chin.
-    box = Box(-zy - FACE_MARGIN_MM, ident.point("tr")[1], zy + FACE_MARGIN_MM,
-              ident.point("gn")[1] + (head.y1 - _contour_box(face, ident.neutral).y1) + FACE_MARGIN_MM)
-    return _union(box, _bounds(np.vstack([face.points[c.index] for c in face.curves if c.kind == "feature"])))
+@lru_cache(maxsize=1)
+def _feature_points() -> np.ndarray:
+    return np.unique(np.concatenate([c.index for c in face_model().curves.values() if c.kind == "feature"]))
+
+
+def _face_box(face: ExpressedFace) -> Box:
+    """Hairline to chin and cheek to cheek (the crop for "face only"), framed like the head."""
+    key = ("face-frame", face.ruleset.id)
+    box = face.identity.memo.get(key)
+    if box is None:
+        ident = face.identity
+        zy = abs(ident.point("zy_l")[0])
+        # From the hairline (the forehead lines of AU1/AU2 belong to the face) to below the chin.
+        box = face.identity.memo[key] = Box(-zy - FACE_MARGIN_MM, ident.point("tr")[1], zy + FACE_MARGIN_MM,
+                                            ident.memo[("head-frame", face.ruleset.id)].y1 + 0.5 * FACE_MARGIN_MM)
+    return _union(box, _bounds(face.points[_feature_points()]))
