@@ -94,6 +94,12 @@ class RuleSet:
         levels = self.unit_intensities(vector) if levels is None else levels
         return ["+".join(map(str, u)) for u, v in zip(self.units, levels) if v > 0.0]
 
+    def shifts(self, neutral: np.ndarray, levels: np.ndarray, point: int, axis: int) -> np.ndarray:
+        """One coordinate's envelope displacement for each row of unit levels (k, units)."""
+        hit = np.flatnonzero((self._target == point) & (self._axis == axis) & ~self._slide)
+        span = np.abs(neutral[self._span_a[hit], self._span_axis[hit]] - neutral[self._span_b[hit], self._span_axis[hit]])
+        return levels[:, self._unit[hit]] @ (self._coef[hit] * span)
+
     def largest_shift(self, neutral: np.ndarray, point: int, axis: int) -> float:
         """The largest displacement any single rule unit at full intensity gives one coordinate."""
         hit = (self._target == point) & (self._axis == axis) & ~self._slide

@@ -6,6 +6,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from app.grammar.actions import rulesets
 from app.grammar.emotions import emotion_catalogue
 from app.grammar.expression import ExpressedFace
 from app.grammar.face_model import face_model
@@ -79,13 +80,16 @@ def _contour_box(face: ExpressedFace, points: np.ndarray) -> Box:
     return _bounds(to_bezier(points[contour.index], True).reshape(-1, 2))
 
 
+@lru_cache(maxsize=8)
+def _prototype_levels(ruleset_id: str) -> np.ndarray:
+    cat, rs = emotion_catalogue(), rulesets().rulesets[ruleset_id]
+    return np.array([rs.unit_intensities(cat.emotions[e].variants[v].vector) for e, v in rs.prototypes.items()])
+
+
 def _jaw_drop(face: ExpressedFace) -> float:
     """How far the chin drops in the rule set's most open prototype emotion at full intensity."""
-    cat = emotion_catalogue()
     neutral, gn = face.identity.neutral, face.identity.names.index("gn")
-    drops = [face.ruleset.displacement(neutral, cat.emotions[e].variants[v].vector)[gn, 1]
-             for e, v in face.ruleset.prototypes.items()]
-    return max(0.0, *drops)
+    return max(0.0, float(face.ruleset.shifts(neutral, _prototype_levels(face.ruleset.id), gn, 1).max()))
 
 
 def _head_box(face: ExpressedFace) -> Box:

@@ -1,0 +1,64 @@
+"""Per-face medians for the model and the whole pipeline, cold (a new seed every call).
+
+Usage: python scripts/bench_model.py [--runs 2000]
+
+- identity: sample one identity's measurements and build its neutral landmarks and control points
+- expression: move a known identity's points for an emotion (rules, attachments, parse graph)
+- SVG, cold: request parameters -> SVG bytes for a never-seen seed (identity included)
+- SVG, known identity: the same for a seed already sampled (a game cycling one character)
+- PNG 512 px, cold: request parameters -> PNG bytes
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from app.grammar.expression import ExpressionSpec, express
+from app.grammar.identity import build_identity
+from app.pipeline import face_png, face_svg
+from app.render.svg import RenderOptions
+
+EMOTIONS = ("neutral", "happiness", "sadness", "anger", "disgust", "fear", "surprise")
+
+
+def median_us(fn: Callable[[int], object], runs: int, start: int) -> float:
+    times = []
+    for i in range(runs):
+        t = time.perf_counter_ns()
+        fn(start + i)
+        times.append(time.perf_counter_ns() - t)
+    return statistics.median(times) / 1000
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", type=int, default=2000)
+    args = parser.parse_args()
+    n = args.runs
+    sample = build_identity.__wrapped__
+    face_svg(0)  # load and compile the data once
+    known = build_identity(1)
+    spec = [ExpressionSpec(e, 75) for e in EMOTIONS]
+    png = RenderOptions(size=512)
+    rows = [
+        ("identity (measurements + neutral control points)", median_us(lambda s: sample(s).curves(), n, 10**6)),
+        ("expression of a known identity", median_us(lambda s: express(known, spec[s % 7]), n, 0)),
+        ("SVG, cold (new seed)", median_us(lambda s: face_svg(s, spec[s % 7]), n, 2 * 10**6)),
+        ("SVG, known identity", median_us(lambda s: face_svg(1, spec[s % 7]), n, 0)),
+        ("PNG 512 px, cold (new seed)", median_us(lambda s: face_png(s, spec[s % 7], png), max(n // 10, 50), 3 * 10**6)),
+    ]
+    print(f"median per face over {n} runs (PNG: {max(n // 10, 50)}), Python {sys.version.split()[0]}")
+    print("| step | median |\n|---|---|")
+    for name, us in rows:
+        print(f"| {name} | {us / 1000:.3f} ms |" if us >= 1000 else f"| {name} | {us:.0f} us |")
+
+
+if __name__ == "__main__":
+    main()
