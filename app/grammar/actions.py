@@ -170,6 +170,10 @@ def read_rules(path: Path, points: tuple[str, ...], spans: Mapping[str, Span]) -
             raise RuleError(f"{path.name}: missing column(s) {', '.join(missing)}")
         for line, row in enumerate(reader, start=2):
             where = f"{path.name} row {line}"
+            if None in row or any(v is None for v in row.values()):
+                count = len([v for v in row.values() if v is not None]) + len(row.get(None) or [])
+                problems.append(f"{where}: has {count} fields, expected {len(reader.fieldnames)}")
+                continue
             units = _parse_units(row["au"].strip(), known)
             if units is None:
                 problems.append(f"{where}: unknown action unit {row['au']!r}; "

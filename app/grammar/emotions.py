@@ -85,7 +85,7 @@ def parse_facs(text: str, letters: Mapping[str, float], known: tuple[int, ...], 
             raise ExpressionError(f"{where}: bad action unit {token!r} in {text!r}")
         au = int(m.group(1))
         if au in vector:
-            raise ExpressionError(f"{where}: action unit {au} appears twice in {text!r}")
+            raise ExpressionError(f"{where}: action unit {au} appears twice in {text!r}; give each unit once")
         vector[au] = letters[m.group(2).upper()] if m.group(2) else 1.0
     return dict(sorted(vector.items()))
 
@@ -136,7 +136,7 @@ def parse_vector(text: str, catalogue: EmotionCatalogue | None = None) -> dict[i
         if au not in cat.known_aus:
             raise ExpressionError(f"unknown action unit {au}; expected one of: {allowed}")
         if au in vector:
-            raise ExpressionError(f"action unit {au} appears twice")
+            raise ExpressionError(f"action unit {au} appears twice; give each unit once")
         letter = m.group(2)
         if letter and sep:
             raise ExpressionError(f"action unit {item!r} has both a letter and a value; give one")
@@ -171,7 +171,7 @@ def parse_blend(text: str, catalogue: EmotionCatalogue | None = None) -> dict[st
             raise ExpressionError(f"blend item {item!r} needs a weight; write e.g. anger:70,disgust:30")
         emotion = cat.resolve(name)
         if emotion in out:
-            raise ExpressionError(f"emotion {emotion} appears twice in the blend")
+            raise ExpressionError(f"emotion {emotion} appears twice in the blend; give each emotion once")
         try:
             weight = float(value)
         except ValueError:

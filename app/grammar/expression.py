@@ -100,8 +100,18 @@ def resolve(spec: ExpressionSpec, rules: RuleSet, streams: Streams) -> tuple[str
         variants = {face_type: _pick_variant(face_type, spec.variant, rules, streams)}
         vector = scale(cat.emotions[face_type].variants[variants[face_type]].vector, factor)
     if spec.aus:
-        vector = merge_max(vector, spec.aus)
+        vector = merge_max(vector, _checked_units(spec.aus))
     return face_type, variants, {au: v for au, v in vector.items() if v > 0.0}
+
+
+def _checked_units(aus: Mapping[int, float]) -> Mapping[int, float]:
+    known = emotion_catalogue().known_aus
+    for au, v in aus.items():
+        if au not in known:
+            raise ExpressionError(f"unknown action unit {au!r}; expected one of: {', '.join(map(str, known))}")
+        if not 0.0 <= v <= 1.0:
+            raise ExpressionError(f"intensity {v!r} of action unit {au} is out of range; expected 0-1")
+    return aus
 
 
 def express(identity: Identity, spec: ExpressionSpec = ExpressionSpec()) -> ExpressedFace:
@@ -136,6 +146,8 @@ def transition(identity: Identity, start: ExpressionSpec, end: ExpressionSpec, s
     frames = []
     for ti in t:
         source, k = (start, 1.0 - ti) if ti <= 1.0 else (end, ti - 1.0)
+        if k == 0.0:  # the turning point is the neutral face itself, not an emotion at 0
+            source = ExpressionSpec("neutral", 0.0, None, None, None, source.ruleset)
         frames.append(express(identity, _at(source, source.intensity * k)))
     return frames
 

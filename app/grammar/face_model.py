@@ -109,7 +109,13 @@ def load_curves(path: Path, lm: LandmarkModel) -> dict[str, Curve]:
                 raise FaceModelError(f"{where}: closed must be yes or no")
             if len(points) < (1 if row["kind"] == "pupil" else 2):
                 raise FaceModelError(f"{where}: too few points")
-            fades = tuple(int(a.removeprefix("AU")) for a in row["fades_with"].split())
+            if row["curve"] in out:
+                raise FaceModelError(f"{where}: curve {row['curve']} is defined twice")
+            try:
+                fades = tuple(int(a.removeprefix("AU")) for a in row["fades_with"].split())
+            except ValueError:
+                raise FaceModelError(f"{where}: fades_with must list action units like 'AU1 AU2', "
+                                     f"got {row['fades_with']!r}") from None
             if row["kind"] == "wrinkle" and not fades:
                 raise FaceModelError(f"{where}: a wrinkle must name the action units it fades in with")
             out[row["curve"]] = Curve(row["curve"], row["kind"], row["closed"] == "yes", points,

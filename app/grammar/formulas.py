@@ -76,7 +76,12 @@ def parse(text: str, resolve: Resolver) -> Linear:
         tree = ast.parse(_KEYWORD_POINT.sub(_MANGLE + r"\1.\2", text.strip()), mode="eval")
     except SyntaxError as exc:
         raise FormulaError(f"cannot parse formula {text!r}: {exc.msg}") from None
-    return _build(tree.body, text, resolve)
+    try:
+        return _build(tree.body, text, resolve)
+    except FormulaError as exc:
+        if repr(text) in str(exc):
+            raise
+        raise FormulaError(f"formula {text!r}: {exc}") from None
 
 
 def _build(node: ast.AST, text: str, resolve: Resolver) -> Linear:

@@ -7,8 +7,10 @@ its face across every expression (the tests pin this).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import lru_cache
+from types import MappingProxyType
 
 import numpy as np
 
@@ -29,7 +31,7 @@ class Identity:
     seed: int
     population: Population
     profile: str
-    measurements: dict[str, float]
+    measurements: Mapping[str, float]
     names: tuple[str, ...]  # landmark names, subject's left = "_l"
     neutral: np.ndarray  # (P, 2) mm, origin at the vertex, y down
     # Per-identity values that later stages derive once (e.g. the drawing's frame per rule set).
@@ -84,8 +86,15 @@ def build_identity(seed: int | str, population_id: str | None = None) -> Identit
     profile = choose_profile(pop, streams)
     sampler = _sampler(profile)
     values = sampler.sample(streams)
-    lm = landmark_model()
-    return Identity(streams.seed, pop, profile, sampler.as_dict(values), lm.names, lm.positions(values))
+    return _frozen(Identity(streams.seed, pop, profile, sampler.as_dict(values), landmark_model().names,
+                            landmark_model().positions(values)))
+
+
+def _frozen(identity: Identity) -> Identity:
+    """Cached identities are shared by every request: make their data read-only."""
+    identity.neutral.setflags(write=False)
+    object.__setattr__(identity, "measurements", MappingProxyType(dict(identity.measurements)))
+    return identity
 
 
 def central_identity(profile: str) -> Identity:
@@ -95,4 +104,4 @@ def central_identity(profile: str) -> Identity:
     sampler = _sampler(profile)
     values = sampler.central()
     lm = landmark_model()
-    return Identity(0, pop, profile, sampler.as_dict(values), lm.names, lm.positions(values))
+    return _frozen(Identity(0, pop, profile, sampler.as_dict(values), lm.names, lm.positions(values)))

@@ -132,6 +132,8 @@ def _check_splits(ms: dict[str, Measurement], fname: str, problems: list[str]) -
         if len(parts) != 2 or m.formula.const != 0.0 or any(c <= 0 for _, c in parts):
             problems.append(f"{fname} ({m.name}): a split formula must be 'a + c*b' with positive coefficients")
             continue
+        if any(part not in ms for part, _ in parts):
+            continue  # the part's own row was rejected and is reported already
         for part, _ in parts:
             if ms[part].role not in ("sampled", "split", "split-remainder"):
                 problems.append(f"{fname} ({m.name}): split part {part!r} must be sampled, split or split-remainder")
@@ -145,7 +147,7 @@ def _check_derived_order(ms: dict[str, Measurement], fname: str, problems: list[
     seen: set[str] = set()
     for m in ms.values():
         if m.role == "derived" and m.formula is not None:
-            later = [n for n in m.formula.names() if ms[n].role == "derived" and n not in seen]
+            later = [n for n in m.formula.names() if n in ms and ms[n].role == "derived" and n not in seen]
             if later:
                 problems.append(f"{fname} ({m.name}): uses derived {', '.join(sorted(later))} defined later or in a cycle")
         seen.add(m.name)

@@ -136,8 +136,9 @@ class MeasurementSampler:
         norm = self.norms[part]
         values[s.part] = _truncnorm(float(u[self._u_pos[part]]), norm.mean, norm.sd, lo, hi)
         values[s.remainder] = (total - s.c_part * values[s.part]) / s.c_rem
-        if rem in self._splits:
-            self._split(rem, values, u)
+        for sub in (part, rem):
+            if sub in self._splits:
+                self._split(sub, values, u)
 
     def as_dict(self, values: np.ndarray) -> dict[str, float]:
         return {n: float(v) for n, v in zip(self.names, values)}

@@ -15,6 +15,7 @@ for the rare choice that needs one.
 from __future__ import annotations
 
 import hashlib
+import numbers
 from functools import lru_cache
 
 import numpy as np
@@ -34,7 +35,8 @@ def normalize_seed(seed: int | str) -> int:
     """An integer seed as given, or a string hashed (SHA-256, first 63 bits) into one."""
     if isinstance(seed, bool):
         raise SeedError(f"seed must be an integer 0..{SEED_MAX} or a string, not a boolean")
-    if isinstance(seed, int):
+    if isinstance(seed, numbers.Integral):
+        seed = int(seed)
         if not 0 <= seed <= SEED_MAX:
             raise SeedError(f"seed {seed} is out of range; expected an integer 0..{SEED_MAX} or a string")
         return seed
@@ -43,7 +45,7 @@ def normalize_seed(seed: int | str) -> int:
             raise SeedError("seed is an empty string; expected an integer 0..2^63-1 or a non-empty string")
         digest = hashlib.sha256(seed.encode("utf-8")).digest()
         return int.from_bytes(digest[:8], "big") >> 1
-    raise SeedError(f"seed must be an integer or a string, not {type(seed).__name__}")
+    raise SeedError(f"seed must be an integer 0..{SEED_MAX} or a non-empty string, not {type(seed).__name__}")
 
 
 @lru_cache(maxsize=4096)

@@ -10,8 +10,9 @@ from app.grammar.actions import rulesets
 from app.grammar.emotions import emotion_catalogue
 from app.grammar.expression import ExpressedFace
 from app.grammar.face_model import face_model
+from app.grammar.landmarks import landmark_model
 from app.render.scene import Box, Circle, Scene, Stroke
-from app.render.splines import bezier_matrix, to_bezier
+from app.render.splines import bezier_matrix, path_points, to_bezier
 
 FACE_MARGIN_MM = 6.0
 
@@ -61,7 +62,8 @@ def build_scene(face: ExpressedFace) -> Scene:
                                   widths[curve.name], clip))
         else:
             strokes.append(Stroke(curve.name, pts, curve.closed, widths[curve.name], curve.kind))
-    head = _head_box(face)
+    # Every stroke's Bezier hull, so a lip drawn below the chin is not cut off.
+    head = _union(_head_box(face), _bounds(path_points(strokes)[0]))
     return Scene(tuple(strokes), tuple(circles), head, _face_box(face))
 
 
@@ -81,29 +83,34 @@ def _contour_box(face: ExpressedFace, points: np.ndarray) -> Box:
 
 
 @lru_cache(maxsize=8)
-def _prototype_levels(ruleset_id: str) -> np.ndarray:
+def _outline_moving_prototypes(ruleset_id: str) -> tuple[dict[int, float], ...]:
+    """The rule set's prototype vectors (at full intensity) that move the head outline."""
     cat, rs = emotion_catalogue(), rulesets().rulesets[ruleset_id]
-    return np.array([rs.unit_intensities(cat.emotions[e].variants[v].vector) for e, v in rs.prototypes.items()])
-
-
-def _jaw_drop(face: ExpressedFace) -> float:
-    """How far the chin drops in the rule set's most open prototype emotion at full intensity."""
-    neutral, gn = face.identity.neutral, face.identity.names.index("gn")
-    return max(0.0, float(face.ruleset.shifts(neutral, _prototype_levels(face.ruleset.id), gn, 1).max()))
+    contour = face_model().curves["contour"].index
+    probe = np.arange(2.0 * len(landmark_model().names)).reshape(-1, 2)  # any non-degenerate face
+    out = []
+    for e, v in rs.prototypes.items():
+        vector = cat.emotions[e].variants[v].vector
+        if np.any(rs.displacement(probe, vector)[contour] != 0.0):
+            out.append(vector)
+    return tuple(out)
 
 
 def _head_box(face: ExpressedFace) -> Box:
-    """The neutral head, lengthened by the chin drop of the rule set's prototype emotions.
+    """The neutral head, and the outline of every prototype emotion that moves it (the jaw).
 
     Every prototype expression of one identity under one rule set gets the same frame, so a
-    stimulus series shows the character at one size and place; a face whose jaw drops
-    farther (AU27, or units combined by hand) widens only its own frame.
+    stimulus series shows the character at one size and place; a face that reaches farther
+    (AU27, units combined by hand, a lip below the chin) widens only its own frame.
     """
     key = ("head-frame", face.ruleset.id)
     box = face.identity.memo.get(key)
     if box is None:
-        box = _contour_box(face, face.identity.neutral)
-        box = face.identity.memo[key] = Box(box.x0, box.y0, box.x1, box.y1 + _jaw_drop(face))
+        neutral = face.identity.neutral
+        box = _contour_box(face, neutral)
+        for vector in _outline_moving_prototypes(face.ruleset.id):
+            box = _union(box, _contour_box(face, neutral + face.ruleset.displacement(neutral, vector)))
+        face.identity.memo[key] = box
     return _union(box, _contour_box(face, face.points))
 
 
