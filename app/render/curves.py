@@ -62,14 +62,16 @@ def build_scene(face: ExpressedFace) -> Scene:
                                   widths[curve.name], clip))
         else:
             strokes.append(Stroke(curve.name, pts, curve.closed, widths[curve.name], curve.kind))
-    # Every stroke's Bezier hull, so a lip drawn below the chin is not cut off.
-    head = _union(_head_box(face), _bounds(path_points(strokes)[0]))
-    return Scene(tuple(strokes), tuple(circles), head, _face_box(face))
+    strokes_t = tuple(strokes)
+    paths, plan = path_points(strokes_t)
+    # Every stroke's Bezier hull (the outline's included), so a lip below the chin is not cut off.
+    head = _union(_head_box(face), _bounds(paths))
+    return Scene(strokes_t, tuple(circles), head, _face_box(face), (strokes_t, paths, plan))
 
 
 def _bounds(points: np.ndarray) -> Box:
-    lo, hi = points.min(axis=0), points.max(axis=0)
-    return Box(float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1]))
+    x0, y0, x1, y1 = np.concatenate([points.min(axis=0), points.max(axis=0)]).tolist()
+    return Box(x0, y0, x1, y1)
 
 
 def _union(a: Box, b: Box) -> Box:
@@ -111,7 +113,7 @@ def _head_box(face: ExpressedFace) -> Box:
         for vector in _outline_moving_prototypes(face.ruleset.id):
             box = _union(box, _contour_box(face, neutral + face.ruleset.displacement(neutral, vector)))
         face.identity.memo[key] = box
-    return _union(box, _contour_box(face, face.points))
+    return box
 
 
 @lru_cache(maxsize=1)

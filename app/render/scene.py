@@ -7,7 +7,7 @@ origin at the vertex (top of the head), x to the image's right and y down.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -57,3 +57,11 @@ class Scene:
     circles: tuple[Circle, ...]
     head: Box  # the whole head outline
     face: Box  # brows to chin, for the "face only" crop
+    # The strokes' Bezier path points as computed while framing, (strokes, points, plan); the
+    # SVG writer reuses them only while they belong to these very strokes.
+    paths: tuple | None = field(default=None, compare=False, repr=False)
+
+    def path_points(self) -> tuple | None:
+        if self.paths is not None and self.paths[0] is self.strokes:
+            return self.paths[1], self.paths[2]
+        return None

@@ -171,7 +171,7 @@ def _stroke_markup(scene: Scene, line_width: float) -> list[bytes]:
     width = np.array([s.width for s in strokes], dtype=np.float64) * line_width
     # Written widths in micrometres; hidden strokes sort last and are cut off.
     microns = np.where(width > 0, np.maximum(np.rint(width * 1000), 1), np.inf)
-    points, plan = path_points(strokes)
+    points, plan = scene.path_points() or path_points(strokes)
     row_microns = microns[plan.row_stroke]
     order = np.argsort(row_microns, kind="stable")
     row_microns = row_microns[order]
@@ -205,15 +205,22 @@ def _single_open(microns: int) -> bytes:
     return b'<path stroke-width="%s" d="M' % _fixed(microns, 3).encode()
 
 
-def _clip_path(segments: np.ndarray) -> tuple[bytes, bytes]:
-    """(id, <clipPath> element) for a closed outline given as Bezier segments."""
-    pts = np.concatenate([segments[:1, 0], segments[:, 1:].reshape(-1, 2)]).reshape(-1)
-    prefix = np.full(pts.size, ord(","), dtype=np.uint8)
-    prefix[0::2] = ord(" ")
-    prefix[0], prefix[2::6] = ord("M"), ord("C")
-    d = _spell(pts, prefix) + b"Z"
-    ident = b"k" + hashlib.blake2b(d, digest_size=6).hexdigest().encode()
-    return ident, b'<clipPath id="%s"><path d="%s"/></clipPath>' % (ident, d)
+def _clip_paths(outlines: list[np.ndarray]) -> list[tuple[bytes, bytes]]:
+    """(id, <clipPath> element) for each closed outline given as Bezier segments, spelled in one pass."""
+    values, prefixes = [], []
+    for segments in outlines:
+        pts = np.concatenate([segments[:1, 0], segments[:, 1:].reshape(-1, 2)]).reshape(-1)
+        prefix = np.full(pts.size, ord(","), dtype=np.uint8)
+        prefix[0::2] = ord(" ")
+        prefix[0], prefix[2::6] = ord("M"), ord("C")
+        values.append(pts)
+        prefixes.append(prefix)
+    out = []
+    for body in _spell(np.concatenate(values), np.concatenate(prefixes)).split(b"M")[1:]:
+        d = b"M" + body + b"Z"
+        ident = b"k" + hashlib.blake2b(d, digest_size=6).hexdigest().encode()
+        out.append((ident, b'<clipPath id="%s"><path d="%s"/></clipPath>' % (ident, d)))
+    return out
 
 
 def _circle(c: Circle) -> bytes:
@@ -238,20 +245,21 @@ def render_svg(scene: Scene, options: RenderOptions = RenderOptions()) -> bytes:
     if options.background is not None:
         parts.append(_RECT % (x, y, side, side, options.background.encode()))
     lines = _stroke_markup(scene, options.line_width)
+    shown = [c for c in scene.circles if c.width * options.line_width > 0 and c.radius > 0]
+    clipped = [c for c in shown if c.filled and c.clip is not None]
+    ids = dict(zip((id(c) for c in clipped), _clip_paths([c.clip for c in clipped]) if clipped else []))
     filled, clips = [], {}
-    for c in scene.circles:
-        w = c.width * options.line_width
-        if w <= 0 or c.radius <= 0:
-            continue
+    for c in shown:
         if c.filled:
             # A pupil is a disc of its anthropometric radius, whatever the line width.
-            if c.clip is None:
-                filled.append(_circle(c) + b"/>")
-            else:
-                ident, element = _clip_path(c.clip)
+            if id(c) in ids:
+                ident, element = ids[id(c)]
                 clips[ident] = element
                 filled.append(_circle(c) + b' clip-path="url(#%s)"/>' % ident)
+            else:
+                filled.append(_circle(c) + b"/>")
         else:
+            w = c.width * options.line_width
             lines.append(_circle(c) + b' stroke-width="%s"/>' % _fixed(max(round(w * 1000), 1), 3).encode())
     if lines:
         parts += (_LINES_OPEN % colour, *lines, b"</g>")
