@@ -195,7 +195,7 @@ def test_stratified_identity_balances_populations() -> None:
     ({"versions": 201}, "versions", "versions=201 is out of range; allowed: an integer 1..200"),
     ({"versions": True}, "versions", "versions=True is not an integer"),
     ({"neutral_items": -1}, "neutral_items", "neutral_items=-1 is out of range"),
-    ({"size": 8}, "size", "size=8 is out of range; allowed: an integer 16..4096"),
+    ({"size": 8}, "size", "size=8 is out of range; allowed: an integer 32..2048"),
     ({"randomization_seed": -1}, "randomization_seed", "randomization_seed=-1 is out of range"),
     ({"repeat_intensity": 60}, "", "repeat_intensity=60 is not among intensities [25, 50, 75, 100]"),
     ({"identity": "stratified"}, "", "identity='stratified' needs populations"),

@@ -25,7 +25,7 @@ MAX_INTENSITIES = 20
 MAX_NEUTRAL_ITEMS = 50
 MAX_PRACTICE_ITEMS = 20
 MAX_POPULATIONS = 16
-SIZE_RANGE = (16, 4096)
+SIZE_RANGE = (32, 2048)  # the service renders 32..2048 px (app.render.svg SIZE_MIN, SIZE_MAX)
 # Part of the hashed payload: a change to how orders or seeds are derived from a spec must
 # change the set key, since the same spec would then give different forms.
 ALGORITHM = "facestim.forms/1"

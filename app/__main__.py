@@ -1,0 +1,232 @@
+"""Command line: python -m app {serve,face,forms,analyse,openapi} (also installed as `facestim`).
+
+    python -m app serve                          # the HTTP service, settings from FACESTIM_* variables
+    python -m app face --emotion anger --intensity 60 --seed 7 -o anger.png
+    python -m app forms spec.json -o forms.zip   # or -o a folder
+    python -m app analyse --spec spec.json --answers answers.csv --format csv -o tables/
+    python -m app openapi -o openapi.yaml        # write (or --check) the schema file
+
+`face` takes the HTTP API's parameters as options and goes through the same parsing, so a
+command and a URL with the same parameters give the same bytes. Errors go to stderr with
+exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+import zipfile
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+from app.problems import Problem
+
+FACE_OPTIONS = ("emotion", "intensity", "seed", "format", "size", "aus", "blend", "variant", "ruleset",
+                "population", "stroke", "background", "line_width", "padding", "crop")
+
+
+class Progress:
+    """A text progress bar on stderr: `images  12/31 [#######.........]  39%`."""
+
+    def __init__(self, total: int, label: str = "images", width: int = 30, stream=None) -> None:
+        self.total, self.label, self.width, self.done = max(total, 1), label, width, 0
+        self.stream = stream or sys.stderr
+        self._shown = -1
+
+    def step(self) -> None:
+        self.done += 1
+        percent = 100 * self.done // self.total
+        if percent != self._shown or self.done == self.total:
+            filled = self.width * self.done // self.total
+            bar = "#" * filled + "." * (self.width - filled)
+            self.stream.write(f"\r{self.label} {self.done:>5}/{self.total} [{bar}] {percent:3d}%")
+            self.stream.flush()
+            self._shown = percent
+
+    def close(self) -> None:
+        self.stream.write("\n")
+        self.stream.flush()
+
+
+def _service():
+    from app.config import settings
+    from app.service import Service
+
+    return Service(settings().cache_bytes, settings().max_zip_images)
+
+
+def cmd_serve(args: argparse.Namespace) -> int:
+    from app.config import settings
+    from app.serve import ServeOptions, serve
+
+    config = settings()
+    serve(ServeOptions(args.host or config.host, args.port or config.port, args.workers or config.workers,
+                       args.log_level or config.log_level))
+    return 0
+
+
+def _suffix(output: str) -> str | None:
+    ext = Path(output).suffix.lower().lstrip(".")
+    return ext if ext in ("svg", "png", "json") else None
+
+
+def cmd_face(args: argparse.Namespace) -> int:
+    from app.params import parse_face
+
+    pairs = [(name, str(getattr(args, name))) for name in FACE_OPTIONS if getattr(args, name) is not None]
+    query = parse_face(pairs, _suffix(args.output) if args.output != "-" else None)
+    body = _service().face(query)
+    if args.output == "-":
+        sys.stdout.buffer.write(body.content)
+    else:
+        Path(args.output).write_bytes(body.content)
+        print(f"{args.output}: {len(body.content)} bytes, key {body.key}", file=sys.stderr)
+    return 0
+
+
+def _read_spec(path: str | None):
+    from app.bodies import form_spec
+
+    text = b"{}" if path is None else (sys.stdin.buffer.read() if path == "-" else Path(path).read_bytes())
+    return form_spec(text)
+
+
+def _counting(render: Callable[[dict, str], bytes], progress: Progress) -> Callable[[dict, str], bytes]:
+    def counted(params: dict, fmt: str) -> bytes:
+        data = render(params, fmt)
+        progress.step()
+        return data
+    return counted
+
+
+def cmd_forms(args: argparse.Namespace) -> int:
+    from app.forms import stream_zip
+
+    service = _service()
+    spec = _read_spec(args.spec)
+    form_set = service.form_set(spec)
+    formats = tuple(args.images.split(",")) if args.images else (spec.image_format,)
+    progress = Progress(len({i.key for i in form_set.items()}) * len(formats))
+    chunks = stream_zip(form_set, _counting(service.render_form_image, progress), formats)
+    out = Path(args.output)
+    if out.suffix.lower() == ".zip":
+        with open(out, "wb") as f:
+            f.writelines(chunks)
+        progress.close()
+    else:
+        with tempfile.TemporaryFile() as tmp:
+            for chunk in chunks:
+                tmp.write(chunk)
+            progress.close()
+            tmp.seek(0)
+            with zipfile.ZipFile(tmp) as archive:
+                archive.extractall(out)
+    print(f"{out}: {len(form_set.versions)} versions, set key {form_set.key}", file=sys.stderr)
+    return 0
+
+
+def cmd_analyse(args: argparse.Namespace) -> int:
+    from app.bodies import analysis_request
+    from app.forms import analyse
+
+    spec = _read_spec(args.spec).model_dump(mode="json")
+    answers = Path(args.answers).read_text(encoding="utf-8-sig")
+    bins = [int(b) for b in args.age_bins.split(",")]
+    request = analysis_request(json.dumps({"spec": spec, "answers": answers, "age_bins": bins}).encode())
+    result = analyse(request.answers, _service().form_set(request.spec), request.age_bins,
+                     include_repeats=not args.exclude_repeats)
+    if args.format == "json":
+        text = json.dumps(result.to_dict(), indent=2, ensure_ascii=False) + "\n"
+        return _write_text(text, args.output)
+    tables = result.to_csv()
+    if args.output != "-" and (Path(args.output).is_dir() or not Path(args.output).suffix):
+        Path(args.output).mkdir(parents=True, exist_ok=True)
+        for name, text in tables.items():
+            (Path(args.output) / name).write_text(text, encoding="utf-8")
+        return 0
+    return _write_text(tables[f"{args.table}.csv"], args.output)
+
+
+def _write_text(text: str, output: str) -> int:
+    if output == "-":
+        sys.stdout.write(text)
+    else:
+        Path(output).write_text(text, encoding="utf-8")
+    return 0
+
+
+def cmd_openapi(args: argparse.Namespace) -> int:
+    from app.openapi import yaml_text
+
+    text = yaml_text()
+    path = Path(args.output)
+    if args.check:
+        if not path.exists() or path.read_text(encoding="utf-8") != text:
+            print(f"{path} differs from the service's schema; run: python -m app openapi -o {path}", file=sys.stderr)
+            return 1
+        return 0
+    path.write_text(text, encoding="utf-8")
+    return 0
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="facestim", description="Line-drawing emotion faces: service and tools.")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    serve = sub.add_parser("serve", help="run the HTTP service (settings from FACESTIM_* variables)")
+    serve.add_argument("--host")
+    serve.add_argument("--port", type=int)
+    serve.add_argument("--workers", type=int)
+    serve.add_argument("--log-level")
+    serve.set_defaults(run=cmd_serve)
+
+    face = sub.add_parser("face", help="render one face, with the HTTP API's parameters as options")
+    for name in FACE_OPTIONS:
+        face.add_argument("--" + name.replace("_", "-"), dest=name)
+    face.add_argument("-o", "--output", default="-", help="file (format from its extension) or - for stdout")
+    face.set_defaults(run=cmd_face)
+
+    forms = sub.add_parser("forms", help="write a form set with its images to a folder or a .zip")
+    forms.add_argument("spec", nargs="?", help="FormSpec JSON file, - for stdin (default: the study's design)")
+    forms.add_argument("-o", "--output", required=True, help="a .zip file or a folder")
+    forms.add_argument("--images", help="png, svg or png,svg (default: the spec's image_format)")
+    forms.set_defaults(run=cmd_forms)
+
+    analyse = sub.add_parser("analyse", aliases=["analyze"], help="analyse answers to a form set")
+    analyse.add_argument("--spec", help="FormSpec JSON file the forms were made from (default: the study's)")
+    analyse.add_argument("--answers", required=True, help="answers CSV")
+    analyse.add_argument("--age-bins", default="25,55", help="upper edges of the age groups")
+    analyse.add_argument("--format", choices=("json", "csv"), default="json")
+    analyse.add_argument("--table", default="recognition", help="the CSV table for a file or stdout")
+    analyse.add_argument("--exclude-repeats", action="store_true", help="leave repeated items out of the tables")
+    analyse.add_argument("-o", "--output", default="-", help="file, folder (every CSV table) or - for stdout")
+    analyse.set_defaults(run=cmd_analyse)
+
+    schema = sub.add_parser("openapi", help="write the OpenAPI document as YAML")
+    schema.add_argument("-o", "--output", default="openapi.yaml")
+    schema.add_argument("--check", action="store_true", help="exit 1 if the file differs")
+    schema.set_defaults(run=cmd_openapi)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    try:
+        return args.run(args)
+    except Problem as exc:
+        for issue in exc.issues or ():
+            where = f"{issue.parameter}: " if issue.parameter else ""
+            allowed = f" (allowed: {issue.allowed})" if issue.allowed and "expected" not in issue.detail else ""
+            print(f"error: {where}{issue.detail}{allowed}", file=sys.stderr)
+        if not exc.issues:
+            print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except (OSError, ValueError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,177 @@
+"""POST inputs: form specs and analysis requests as JSON, and their query parameters.
+
+Malformed JSON is a 400 (`invalid-json`); JSON that does not describe a valid spec is a
+422 (`invalid-body`) whose errors name each field by its path (`spec.versions`). Unknown
+rule sets and populations are checked here too, so that building the forms cannot fail
+halfway through.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from app.forms import FormSpec
+from app.grammar.expression import ruleset
+from app.grammar.identity import population
+from app.problems import Issue, Problem, bad_request, validation_issues
+from app.query import Param, ParamError, checked_values, decode_query, parse_values, raise_if
+
+FORM_FORMATS = ("json", "jspsych", "psychopy", "gorilla", "zip")
+PER_VERSION = ("psychopy", "gorilla")
+ANALYSIS_FORMATS = ("json", "csv", "svg")
+CHARTS = ("recognition", "sex", "age", "confusion")
+TABLES = ("counts", "confusion", "recognition", "recognition_by_group", "consistency", "rejected_rows")
+IMAGE_FORMATS = ("png", "svg")
+
+
+class AnalysisRequest(BaseModel):
+    """The body of POST /v1/analysis."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    spec: FormSpec
+    answers: str | list[dict[str, str | int | float | None]]
+    age_bins: list[int] = Field(default_factory=lambda: [25, 55])
+    include_repeats: bool = True
+
+
+def _invalid(exc: ValidationError, prefix: str = "") -> Problem:
+    errors = exc.errors(include_url=False)
+    if any(e.get("type") == "json_invalid" for e in errors):
+        detail = "; ".join(str(e.get("msg")) for e in errors if e.get("type") == "json_invalid")
+        return Problem(400, "invalid-json", "Malformed JSON body", (Issue("body", detail, None, "a JSON object"),))
+    if prefix:
+        errors = [{**e, "loc": (prefix, *e.get("loc", ()))} for e in errors]
+    return Problem(422, "invalid-body", "Invalid request body", tuple(validation_issues(errors)))
+
+
+def _check_domain(spec: FormSpec, prefix: str = "") -> None:
+    """Rule set and populations must exist in the model, not only look like ids."""
+    issues = []
+    where = f"{prefix}." if prefix else ""
+    try:
+        ruleset(spec.ruleset)
+    except ValueError as exc:
+        issues.append(Issue(f"{where}ruleset", str(exc), spec.ruleset))
+    for pop in spec.populations:
+        try:
+            population(pop)
+        except ValueError as exc:
+            issues.append(Issue(f"{where}populations", str(exc), pop))
+    if issues:
+        raise Problem(422, "invalid-body", "Invalid request body", tuple(issues))
+
+
+def form_spec(body: bytes) -> FormSpec:
+    if not body.strip():
+        raise Problem(400, "invalid-json", "Malformed JSON body",
+                      (Issue("body", "the body is empty", None, "a FormSpec JSON object ({} for the defaults)"),))
+    try:
+        spec = FormSpec.model_validate_json(body)
+    except ValidationError as exc:
+        raise _invalid(exc) from None
+    _check_domain(spec)
+    return spec
+
+
+def analysis_request(body: bytes) -> AnalysisRequest:
+    if not body.strip():
+        raise Problem(400, "invalid-json", "Malformed JSON body",
+                      (Issue("body", "the body is empty", None, '{"spec": {...}, "answers": ...}'),))
+    try:
+        request = AnalysisRequest.model_validate_json(body)
+    except ValidationError as exc:
+        raise _invalid(exc) from None
+    _check_domain(request.spec, "spec")
+    return request
+
+
+def _choice(allowed: tuple[str, ...]):
+    def parse(text: str) -> str:
+        if text not in allowed:
+            raise ParamError(f"{text!r} is not one of {', '.join(allowed)}")
+        return text
+    return parse
+
+
+def _version(text: str) -> int:
+    if not (text.isascii() and text.isdigit()) or not 1 <= int(text) <= 1000:
+        raise ParamError(f"{text!r} is not a version number")
+    return int(text)
+
+
+def _images(text: str) -> tuple[str, ...]:
+    items = tuple(t.strip() for t in text.split(","))
+    if not items or any(t not in IMAGE_FORMATS for t in items) or len(set(items)) != len(items):
+        raise ParamError(f"{text!r} is not a list of image formats")
+    return items
+
+
+FORM_QUERY = {p.name: p for p in (
+    Param("format", 8, ", ".join(FORM_FORMATS), _choice(FORM_FORMATS)),
+    Param("version", 4, "a version number 1..versions of the spec", _version),
+    Param("images", 8, "png, svg, or png,svg (image formats in the ZIP; default: the spec's image_format)",
+          _images),
+)}
+ANALYSIS_QUERY = {p.name: p for p in (
+    Param("format", 8, ", ".join(ANALYSIS_FORMATS), _choice(ANALYSIS_FORMATS)),
+    Param("chart", 16, ", ".join(CHARTS), _choice(CHARTS)),
+    Param("table", 24, ", ".join(TABLES), _choice(TABLES)),
+)}
+
+
+@dataclass(frozen=True)
+class FormsQuery:
+    format: str = "json"
+    version: int | None = None
+    images: tuple[str, ...] | None = None
+
+    def check(self, spec: FormSpec) -> None:
+        if self.version is not None and self.format not in ("jspsych", *PER_VERSION):
+            raise bad_request([Issue("version", f"version applies to jspsych, psychopy and gorilla, not to "
+                                     f"format={self.format}", str(self.version), "leave version out",
+                                     code="conflicting-parameters")])
+        if self.images is not None and self.format != "zip":
+            raise bad_request([Issue("images", f"images applies to format=zip, not to format={self.format}",
+                                     ",".join(self.images), "format=zip", code="conflicting-parameters")])
+        if self.version is not None and self.version > spec.versions:
+            raise bad_request([Issue("version", f"version {self.version} does not exist; the spec has "
+                                     f"{spec.versions}", str(self.version), f"1..{spec.versions}")])
+        if self.format in PER_VERSION and self.version is None:
+            raise bad_request([Issue("version", f"format={self.format} is one file per version; give version",
+                                     None, f"1..{spec.versions}")])
+
+
+@dataclass(frozen=True)
+class AnalysisQuery:
+    format: str = "json"
+    chart: str = "recognition"
+    table: str = "recognition"
+
+
+def _analysis_conflicts(given: dict[str, Any]) -> None:
+    fmt = given.get("format", "json")
+    for name, needs in (("chart", "svg"), ("table", "csv")):
+        if name in given and fmt != needs:
+            raise bad_request([Issue(name, f"{name} applies to format={needs}, but format={fmt}", given[name],
+                                     f"format={needs}", code="conflicting-parameters")])
+
+
+def _parse(raw: bytes, params: dict[str, Param]) -> dict[str, Any]:
+    values, issues = checked_values(decode_query(raw), params)
+    given = parse_values(values, params, issues)
+    raise_if(issues)
+    return given
+
+
+def forms_query(raw: bytes) -> FormsQuery:
+    return FormsQuery(**_parse(raw, FORM_QUERY))
+
+
+def analysis_query(raw: bytes) -> AnalysisQuery:
+    given = _parse(raw, ANALYSIS_QUERY)
+    _analysis_conflicts(given)
+    return AnalysisQuery(**given)

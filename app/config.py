@@ -1,0 +1,107 @@
+"""Service settings, read once from environment variables.
+
+Every variable is optional; docs/api.md lists them with their defaults. A value that cannot
+be used stops the service at start-up with a message naming the variable, rather than
+running with a setting nobody asked for.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass, fields
+from functools import lru_cache
+
+LOG_LEVELS = ("critical", "error", "warning", "info", "debug", "trace")
+
+
+class ConfigError(ValueError):
+    """An environment variable holds a value the service cannot use."""
+
+
+@dataclass(frozen=True)
+class Settings:
+    host: str = "127.0.0.1"
+    port: int = 8000
+    workers: int = 1
+    cache_bytes: int = 256 * 1024 * 1024  # per worker process
+    cors_origins: tuple[str, ...] = ("*",)
+    max_query_bytes: int = 2048
+    max_body_bytes: int = 8 * 1024 * 1024
+    max_zip_images: int = 5000
+    render_threads: int = 2  # cold renders at once per worker
+    unversioned_max_age: int = 3600
+    log_level: str = "info"
+
+
+# variable -> (field, lowest and highest allowed value)
+_INT_VARS: dict[str, tuple[str, int, int]] = {
+    "FACESTIM_PORT": ("port", 1, 65535),
+    "FACESTIM_WORKERS": ("workers", 1, 64),
+    "FACESTIM_CACHE_BYTES": ("cache_bytes", 0, 2**40),
+    "FACESTIM_MAX_QUERY_BYTES": ("max_query_bytes", 256, 65536),
+    "FACESTIM_MAX_BODY_BYTES": ("max_body_bytes", 1024, 2**31),
+    "FACESTIM_MAX_ZIP_IMAGES": ("max_zip_images", 1, 10**6),
+    "FACESTIM_RENDER_THREADS": ("render_threads", 1, 64),
+    "FACESTIM_UNVERSIONED_MAX_AGE": ("unversioned_max_age", 0, 31536000),
+}
+_UNITS = {"k": 1024, "m": 1024**2, "g": 1024**3}
+
+
+def _integer(name: str, text: str, low: int, high: int) -> int:
+    raw = text.strip().lower().replace("_", "")
+    scale = 1
+    if raw[-1:] in _UNITS and name.endswith("_BYTES"):
+        raw, scale = raw[:-1], _UNITS[raw[-1]]
+    if not raw.isdigit():
+        raise ConfigError(f"{name}={text!r} is not an integer; allowed: {low}..{high}"
+                          + (" (suffix k, m or g for KiB, MiB, GiB)" if name.endswith("_BYTES") else ""))
+    value = int(raw) * scale
+    if not low <= value <= high:
+        raise ConfigError(f"{name}={text!r} is out of range; allowed: {low}..{high}")
+    return value
+
+
+def _origins(text: str) -> tuple[str, ...]:
+    items = tuple(o.strip() for o in text.split(",") if o.strip())
+    for origin in items:
+        if origin != "*" and not origin.startswith(("http://", "https://")):
+            raise ConfigError(f"FACESTIM_CORS_ORIGINS has {origin!r}; allowed: '*', or origins such as "
+                              "https://games.example.org, comma-separated (empty: no CORS headers)")
+    return items
+
+
+def load_settings(env: Mapping[str, str] | None = None) -> Settings:
+    """Settings from `env` (default: the process environment)."""
+    env = dict(os.environ if env is None else env)
+    values: dict[str, object] = {}
+    for name, (attr, low, high) in _INT_VARS.items():
+        if env.get(name, "").strip():
+            values[attr] = _integer(name, env[name], low, high)
+    if env.get("FACESTIM_HOST", "").strip():
+        values["host"] = env["FACESTIM_HOST"].strip()
+    if "FACESTIM_CORS_ORIGINS" in env:
+        values["cors_origins"] = _origins(env["FACESTIM_CORS_ORIGINS"])
+    if env.get("FACESTIM_LOG_LEVEL", "").strip():
+        level = env["FACESTIM_LOG_LEVEL"].strip().lower()
+        if level not in LOG_LEVELS:
+            raise ConfigError(f"FACESTIM_LOG_LEVEL={env['FACESTIM_LOG_LEVEL']!r}; allowed: {', '.join(LOG_LEVELS)}")
+        values["log_level"] = level
+    return Settings(**values)  # type: ignore[arg-type]
+
+
+def documented_variables() -> list[tuple[str, str]]:
+    """(variable, default) pairs, in the order docs/api.md lists them."""
+    defaults = {f.name: f.default for f in fields(Settings)}
+    names = {"host": "FACESTIM_HOST", "cors_origins": "FACESTIM_CORS_ORIGINS", "log_level": "FACESTIM_LOG_LEVEL",
+             **{attr: var for var, (attr, _, _) in _INT_VARS.items()}}
+    out = []
+    for attr, default in defaults.items():
+        shown = ",".join(default) if isinstance(default, tuple) else str(default)
+        out.append((names[attr], shown))
+    return out
+
+
+@lru_cache(maxsize=1)
+def settings() -> Settings:
+    return load_settings()

@@ -1,0 +1,44 @@
+"""Conditional responses: strong ETags, If-None-Match -> 304, and cache lifetimes.
+
+An ETag is the body's key in quotes. If-None-Match uses the weak comparison (RFC 9110
+section 13.1.2), so `W/"k"` from an intermediary matches `"k"`; `*` matches anything.
+A 304 carries the ETag and Cache-Control a 200 would have, and no body.
+"""
+
+from __future__ import annotations
+
+from starlette.requests import Request
+from starlette.responses import Response
+
+from app.cache import Body
+
+IMMUTABLE = "public, max-age=31536000, immutable"
+CATALOGUE = "public, max-age=3600"
+NO_STORE = "no-store"
+
+
+def etag_matches(header: str, etag: str) -> bool:
+    if header == etag:
+        return True
+    for tag in header.split(","):
+        tag = tag.strip()
+        if tag == "*" or tag.removeprefix("W/") == etag:
+            return True
+    return False
+
+
+def not_modified(request: Request, etag: str) -> bool:
+    header = request.headers.get("if-none-match")
+    return header is not None and etag_matches(header, etag)
+
+
+def not_modified_response(etag: str, cache_control: str) -> Response:
+    return Response(status_code=304, headers={"ETag": etag, "Cache-Control": cache_control})
+
+
+def send(request: Request, body: Body, cache_control: str) -> Response:
+    """The body, or a 304 when the client already holds it."""
+    if not_modified(request, body.etag):
+        return not_modified_response(body.etag, cache_control)
+    return Response(body.content, media_type=body.media_type,
+                    headers={"ETag": body.etag, "Cache-Control": cache_control})

@@ -1,0 +1,220 @@
+"""HTTP benchmark of the service on loopback: requests/s and latency per kind of request.
+
+    python scripts/bench_service.py [--duration 5] [--connections 32] [--workers 1,2] [--client auto|wrk|python]
+
+For each worker count it starts `python -m app serve` on 127.0.0.1 (access log off), then
+measures, one after the other:
+
+    ceiling   GET /healthz: a fixed 15-byte body, the framework's own cost per request
+    hit       a PNG face already in the cache
+    304       the same face with If-None-Match: its ETag
+    cold svg  SVG faces never asked before (a new seed per request: every one a miss)
+    cold png  PNG faces never asked before
+
+and prints one Markdown table, each rate also as a ratio to the ceiling of the same worker
+count and, for two workers, to one. The load generator is wrk when installed (a Lua script
+gives every request of the cold runs its own seed), else a Python asyncio + httpx client,
+which is slower than the service and so measures itself more than the server; the table
+says which was used. Traffic goes to the loopback address only and every run is bounded in
+time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import json
+import os
+import shutil
+import socket
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.request
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+HIT = "/v1/faces.png?emotion=happiness&intensity=50&seed=1"
+SCENARIOS = ("ceiling", "hit", "304", "cold svg", "cold png")
+
+WRK_SCRIPT = """
+local counter = 0
+local path = os.getenv("BENCH_PATH")
+local cold = os.getenv("BENCH_COLD")
+local etag = os.getenv("BENCH_ETAG")
+local threads = {}
+function setup(thread)
+  thread:set("id", #threads)
+  table.insert(threads, thread)
+end
+function init(args)
+  if etag ~= nil and etag ~= "" then wrk.headers["If-None-Match"] = etag end
+end
+function request()
+  if cold ~= nil and cold ~= "" then
+    counter = counter + 1
+    return wrk.format("GET", cold .. (id * 100000000 + counter + tonumber(os.getenv("BENCH_BASE"))))
+  end
+  return wrk.format("GET", path)
+end
+function done(summary, latency, requests)
+  local errors = summary.errors.connect + summary.errors.read + summary.errors.write
+    + summary.errors.status + summary.errors.timeout
+  io.write(string.format('{"requests": %d, "seconds": %f, "p50": %f, "p99": %f, "errors": %d}\\n',
+    summary.requests, summary.duration / 1e6, latency:percentile(50) / 1e3, latency:percentile(99) / 1e3,
+    errors))
+end
+"""
+
+
+@dataclass
+class Result:
+    scenario: str
+    workers: int
+    rate: float
+    p50_ms: float
+    p99_ms: float
+    errors: int
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def start(workers: int, port: int) -> subprocess.Popen:
+    env = {**os.environ, "FACESTIM_HOST": "127.0.0.1", "FACESTIM_PORT": str(port),
+           "FACESTIM_WORKERS": str(workers), "FACESTIM_LOG_LEVEL": "warning"}
+    server = subprocess.Popen([sys.executable, "-m", "app", "serve"], cwd=ROOT, env=env)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        try:
+            urllib.request.urlopen(f"http://127.0.0.1:{port}/healthz", timeout=1)
+            return server
+        except OSError:
+            time.sleep(0.1)
+    server.kill()
+    raise RuntimeError("the service did not start within 60 s")
+
+
+def warm(base: str, workers: int) -> str:
+    """Fill every worker's cache with the hit face; return its ETag."""
+    etag = ""
+    for _ in range(20 * workers):
+        with urllib.request.urlopen(base + HIT, timeout=30) as r:
+            etag = r.headers["ETag"]
+    for i in range(50 * workers):  # first renders compile caches in each worker
+        urllib.request.urlopen(f"{base}/v1/faces.png?seed={10**12 + i}", timeout=30).read()
+    return etag
+
+
+def run_wrk(base: str, script: Path, env: dict[str, str], seconds: float, connections: int) -> dict:
+    # One wrk thread: it can drive far more than the service serves, and leaves the cores to it.
+    cmd = ["wrk", "-t1", f"-c{connections}", f"-d{max(1, round(seconds))}s", "--timeout", "10s", "-s", str(script), base]
+    done = subprocess.run(cmd, capture_output=True, text=True, env={**os.environ, **env},
+                          timeout=seconds + 60, check=True)
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+async def _python_load(base: str, path: str | None, cold: str | None, etag: str, seconds: float,
+                       connections: int, seed_base: int) -> dict:
+    import httpx
+
+    latencies: list[float] = []
+    errors = 0
+    counter = 0
+    headers = {"If-None-Match": etag} if etag else {}
+    limits = httpx.Limits(max_connections=connections, max_keepalive_connections=connections)
+    async with httpx.AsyncClient(base_url=base, limits=limits, timeout=10) as client:
+        stop = time.perf_counter() + seconds
+
+        async def worker() -> None:
+            nonlocal errors, counter
+            while time.perf_counter() < stop:
+                counter += 1
+                url = f"{cold}{seed_base + counter}" if cold else path
+                t0 = time.perf_counter()
+                r = await client.get(url, headers=headers)
+                latencies.append(time.perf_counter() - t0)
+                errors += r.status_code >= 400
+
+        t0 = time.perf_counter()
+        await asyncio.gather(*(worker() for _ in range(connections)))
+        elapsed = time.perf_counter() - t0
+    q = statistics.quantiles(latencies, n=100)
+    return {"requests": len(latencies), "seconds": elapsed, "p50": q[49] * 1e3, "p99": q[98] * 1e3,
+            "errors": errors}
+
+
+def measure(client: str, base: str, script: Path | None, scenario: str, etag: str, seconds: float,
+            connections: int, seed_base: int) -> dict:
+    path = {"ceiling": "/healthz", "hit": HIT, "304": HIT}.get(scenario)
+    cold = {"cold svg": "/v1/faces.svg?emotion=anger&intensity=70&seed=",
+            "cold png": "/v1/faces.png?emotion=anger&intensity=70&seed="}.get(scenario)
+    tag = etag if scenario == "304" else ""
+    if client == "wrk":
+        env = {"BENCH_PATH": path or "", "BENCH_COLD": cold or "", "BENCH_ETAG": tag, "BENCH_BASE": str(seed_base)}
+        return run_wrk(base, script, env, seconds, connections)  # type: ignore[arg-type]
+    return asyncio.run(_python_load(base, path, cold, tag, seconds, connections, seed_base))
+
+
+def bench(workers: int, client: str, seconds: float, connections: int, script: Path | None) -> list[Result]:
+    port = free_port()
+    server = start(workers, port)
+    base = f"http://127.0.0.1:{port}"
+    try:
+        etag = warm(base, workers)
+        out = []
+        for n, scenario in enumerate(SCENARIOS):
+            # A discarded second first, so that no row pays for the one before it; cold rows
+            # warm up on seeds of their own.
+            measure(client, base, script, scenario, etag, 1, connections, seed_base=(workers * 10 + n + 5) * 10**10)
+            stats = measure(client, base, script, scenario, etag, seconds, connections,
+                            seed_base=(workers * 10 + n) * 10**10)
+            out.append(Result(scenario, workers, stats["requests"] / stats["seconds"], stats["p50"], stats["p99"],
+                              stats["errors"]))
+        return out
+    finally:
+        server.terminate()
+        server.wait(timeout=30)
+
+
+def table(results: list[Result], client: str, seconds: float, connections: int) -> str:
+    ceiling = {r.workers: r.rate for r in results if r.scenario == "ceiling"}
+    one = {r.scenario: r.rate for r in results if r.workers == 1}
+    lines = [(f"load generator: {client}; {connections} connections, {seconds:g} s per row, loopback, "
+              f"{os.cpu_count()} CPUs shared by server and load generator"),
+             "",
+             "| request | workers | req/s | p50 ms | p99 ms | / ceiling | / 1 worker | errors |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in results:
+        scale = f"{r.rate / one[r.scenario]:.2f}x" if r.workers != 1 and r.scenario in one else ""
+        lines.append(f"| {r.scenario} | {r.workers} | {r.rate:,.0f} | {r.p50_ms:.2f} | {r.p99_ms:.2f} | "
+                     f"{r.rate / ceiling[r.workers]:.0%} | {scale} | {r.errors} |")
+    return "\n".join(lines)
+
+
+def main() -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--duration", type=float, default=5.0, help="seconds per measurement")
+    p.add_argument("--connections", type=int, default=32)
+    p.add_argument("--workers", default="1,2", help="worker counts to run, e.g. 1,2")
+    p.add_argument("--client", choices=("auto", "wrk", "python"), default="auto")
+    args = p.parse_args()
+    client = args.client if args.client != "auto" else ("wrk" if shutil.which("wrk") else "python")
+    results = []
+    with tempfile.TemporaryDirectory() as tmp:
+        script = Path(tmp) / "bench.lua"
+        script.write_text(WRK_SCRIPT)
+        for workers in (int(w) for w in args.workers.split(",")):
+            results += bench(workers, client, args.duration, args.connections, script)
+    print(table(results, client, args.duration, args.connections))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

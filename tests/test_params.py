@@ -1,0 +1,155 @@
+"""Query parsing and canonical form: what a request means, whichever way it is spelled."""
+
+from __future__ import annotations
+
+import pytest
+
+from app.grammar.seeding import SEED_MAX, normalize_seed
+from app.params import FaceQuery, face_from_params, face_from_query, parse_transition
+from app.problems import Problem
+
+
+def canon(query: str, suffix: str | None = None) -> dict:
+    return face_from_query(query, suffix).canonical()
+
+
+def problem(query: str, suffix: str | None = None) -> Problem:
+    with pytest.raises(Problem) as info:
+        face_from_query(query, suffix)
+    return info.value
+
+
+def test_defaults_are_filled_in() -> None:
+    assert canon("") == {
+        "emotion": "neutral", "intensity": 100, "seed": 0, "format": "svg", "size": 512, "aus": None,
+        "blend": None, "variant": None, "ruleset": "refined", "population": "naw-18-25", "stroke": "#000000",
+        "background": "#ffffff", "line_width": 1, "padding": 0.04, "crop": "head",
+    }
+
+
+@pytest.mark.parametrize(("word", "emotion"), [
+    ("happy", "happiness"), ("satisfaction", "happiness"), ("Happy", "happiness"), ("angry", "anger"),
+    ("afraid", "fear"), ("sad", "sadness"), ("disgusted", "disgust"), ("surprised", "surprise"),
+    ("neutral", "neutral"), ("fear", "fear"), ("satisfação", "happiness"),
+])
+def test_synonyms_resolve_to_emotion_ids(word: str, emotion: str) -> None:
+    assert canon(f"emotion={word}")["emotion"] == emotion
+    assert face_from_query(f"emotion={word}").key == face_from_query(f"emotion={emotion}").key
+
+
+@pytest.mark.parametrize(("text", "value"), [
+    ("50", 50), ("50.0", 50), ("050", 50), ("33.333", 33.33), ("66.666", 66.67), ("0", 0), ("100", 100),
+    ("1e1", 10), ("0.005", 0.01), (".5", 0.5), ("100.00", 100),
+])
+def test_intensity_is_normalized(text: str, value: float) -> None:
+    assert canon(f"intensity={text}")["intensity"] == value
+
+
+def test_equal_intensities_share_a_key() -> None:
+    keys = {face_from_query(f"emotion=anger&intensity={t}").key for t in ("50", "50.0", "50.001", "5e1")}
+    assert len(keys) == 1
+
+
+@pytest.mark.parametrize(("text", "seed"), [
+    ("0", 0), ("42", 42), ("007", 7), (str(SEED_MAX), SEED_MAX), ("participant-7", normalize_seed("participant-7")),
+    ("josé", normalize_seed("josé")), ("3.5", normalize_seed("3.5")),
+])
+def test_seed_canonical_form_is_the_integer(text: str, seed: int) -> None:
+    from urllib.parse import quote
+
+    assert canon(f"seed={quote(text)}")["seed"] == seed
+
+
+@pytest.mark.parametrize(("text", "colour"), [
+    ("%23000", "#000000"), ("%23FFF", "#ffffff"), ("%23a1B2c3", "#a1b2c3"), ("navy", "#000080"),
+    ("Black", "#000000"), ("333", "#333333"), ("grey", "#808080"),
+])
+def test_colours_become_rrggbb(text: str, colour: str) -> None:
+    assert canon(f"stroke={text}")["stroke"] == colour
+
+
+def test_transparent_background() -> None:
+    q = face_from_query("background=transparent")
+    assert q.background == "transparent" and q.render_options().background is None
+    assert face_from_query("background=none").key == q.key
+
+
+def test_action_unit_vector_is_canonical() -> None:
+    assert canon("aus=15:E,1:60,4:80")["aus"] == "1:60,4:80,15:100"
+    assert canon("aus=AU12")["aus"] == "12:100"
+    assert canon("aus=5B")["aus"] == "5:40"
+    assert face_from_query("aus=1:60.0,4:80").key == face_from_query("aus=4:80,1:60").key
+
+
+def test_blend_is_ordered_by_weight_and_ties_keep_their_order() -> None:
+    assert canon("blend=disgusted:30,angry:70")["blend"] == "anger:70,disgust:30"
+    assert canon("blend=fear:50,surprise:50")["blend"] == "fear:50,surprise:50"
+    assert canon("blend=surprise:50,fear:50")["blend"] == "surprise:50,fear:50"
+    assert canon("blend=anger:70")["emotion"] is None
+
+
+def test_blend_with_neutral_emotion_is_allowed() -> None:
+    assert canon("emotion=neutral&blend=anger:70,disgust:30")["blend"] == "anger:70,disgust:30"
+
+
+def test_variants() -> None:
+    assert canon("emotion=anger&variant=10%2B23%2B25")["variant"] == "10+23+25"
+    assert canon("emotion=anger&variant=10+23+25")["variant"] == "10+23+25"  # an unencoded "+"
+    assert canon("emotion=anger&variant=random")["variant"] == "random"
+    assert "variant" in problem("emotion=happiness&variant=10+23+25").body("/")["parameter"]
+
+
+def test_suffix_and_format() -> None:
+    assert canon("", "png")["format"] == "png"
+    assert canon("format=png", "png")["format"] == "png"
+    p = problem("format=svg", "png")
+    assert p.status == 400 and p.kind == "conflicting-parameters" and p.body("/")["parameter"] == "format"
+
+
+def test_blend_and_emotion_conflict() -> None:
+    p = problem("emotion=angry&blend=anger:70,disgust:30")
+    assert p.kind == "conflicting-parameters" and "either emotion" in str(p)
+
+
+def test_unknown_parameter_suggests_the_known_one() -> None:
+    p = problem("intensty=50")
+    assert p.kind == "unknown-parameter" and "did you mean 'intensity'" in str(p)
+
+
+def test_every_problem_is_reported() -> None:
+    p = problem("emotion=joyous&size=9&crop=torso")
+    assert {i.parameter for i in p.issues} == {"emotion", "size", "crop"}
+
+
+def test_repeated_parameter() -> None:
+    p = problem("emotion=anger&emotion=fear")
+    assert p.kind == "repeated-parameter" and p.issues[0].parameter == "emotion"
+
+
+def test_url_round_trips_to_the_same_key() -> None:
+    q = face_from_query("emotion=angry&intensity=62.5&seed=abc&stroke=navy&line_width=1.5&format=png")
+    path, _, query = q.url().partition("?")
+    assert path == "/v1/faces.png"
+    assert face_from_query(query, "png") == q
+    assert "stroke=%23000080" in query and "padding" not in query  # drawing options only when not default
+
+
+def test_params_from_python_values() -> None:
+    q = face_from_params({"emotion": "fear", "intensity": 25, "seed": 3, "size": 256, "format": "png"})
+    assert q == face_from_query("emotion=fear&intensity=25&seed=3&size=256", "png")
+    assert isinstance(q, FaceQuery)
+
+
+def test_format_is_part_of_the_key_but_not_of_the_face() -> None:
+    svg, png = face_from_query("emotion=fear", "svg"), face_from_query("emotion=fear", "png")
+    assert svg.key != png.key and svg.expression() == png.expression()
+
+
+def test_transition_query() -> None:
+    t = parse_transition("from=angry&to=happy&steps=5&seed=9&intensity=80")
+    assert (t.start, t.end, t.steps, t.base.seed, t.base.intensity) == ("anger", "happiness", 5, 9, 80)
+    with pytest.raises(Problem) as info:
+        parse_transition("to=happy")
+    assert info.value.issues[0].parameter == "from"
+    with pytest.raises(Problem):
+        parse_transition("from=anger&to=fear&emotion=anger")
