@@ -56,7 +56,7 @@ def mirror_index() -> np.ndarray:
     neutral = build_identity(1, POPULATIONS[0]).neutral
     out = np.empty(len(names), dtype=np.intp)
     for i, n in enumerate(names):
-        if _sided(n, names):  # p1_l <-> p1_r (sto_l is the lower stomion, not a side)
+        if _sided(n, names):  # p1_l <-> p1_r (sti is the lower stomion, not a side)
             out[i] = names.index(n[:-2] + {"_l": "_r", "_r": "_l"}[n[-2:]])
         elif abs(neutral[i, 0]) < 1e-9:  # on the midline: sn, ls, gn, pt3_c ...
             out[i] = i
@@ -131,7 +131,7 @@ EYE_WIDENS = distance_changes("the eye opening", "ps", "pi", 1, "grows")
 EYE_NARROWS = distance_changes("the eye opening", "ps", "pi", 1, "shrinks")
 MOUTH_WIDENS = distance_changes("the mouth's width", "ch_r", "ch_l", 0, "grows")
 LIPS_THIN = distance_changes("the red of the lips", "ls", "li", 1, "shrinks")
-LIPS_PART = distance_changes("the gap between the lips", "sto_u", "sto_l", 1, "grows")
+LIPS_PART = distance_changes("the gap between the lips", "sts", "sti", 1, "grows")
 
 # unit: (FACS name, checks for both rule sets, extra checks per rule set)
 DIRECTIONS: dict[int, tuple[str, list[Check], dict[str, list[Check]]]] = {
@@ -145,19 +145,19 @@ DIRECTIONS: dict[int, tuple[str, list[Check], dict[str, list[Check]]]] = {
     9: ("Nose Wrinkler", [point_moves("al", "up"), point_moves("ac", "up"), point_moves("ac", "out"),
                           point_moves("ls", "up")],
         {"refined": [point_moves("p1", "down"), EYE_NARROWS]}),
-    10: ("Upper Lip Raiser", [point_moves("ls", "up"), point_moves("sto_u", "up"), point_moves("al", "up")], {}),
+    10: ("Upper Lip Raiser", [point_moves("ls", "up"), point_moves("sts", "up"), point_moves("al", "up")], {}),
     12: ("Lip Corner Puller", [point_moves("ch", "up"), point_moves("ch", "out"), MOUTH_WIDENS], {}),
     15: ("Lip Corner Depressor", [point_moves("ch", "down")], {}),
-    16: ("Lower Lip Depressor", [point_moves("li", "down"), point_moves("sto_l", "down")], {}),
+    16: ("Lower Lip Depressor", [point_moves("li", "down"), point_moves("sti", "down")], {}),
     20: ("Lip Stretcher", [point_moves("ch", "out"), MOUTH_WIDENS, point_moves("ls", "down"),
                            point_moves("li", "up"), LIPS_THIN], {}),
     23: ("Lip Tightener", [point_moves("ls", "down"), point_moves("li", "up"), LIPS_THIN], {}),
     24: ("Lip Pressor", [point_moves("ls", "down"), point_moves("li", "up"), LIPS_THIN], {}),
-    25: ("Lips Part", [point_moves("sto_u", "up"), point_moves("sto_l", "down"), LIPS_PART], {}),
-    26: ("Jaw Drop", [point_moves("li", "down"), point_moves("sto_l", "down"), LIPS_PART],
+    25: ("Lips Part", [point_moves("sts", "up"), point_moves("sti", "down"), LIPS_PART], {}),
+    26: ("Jaw Drop", [point_moves("li", "down"), point_moves("sti", "down"), LIPS_PART],
          {"refined": [point_moves("gn", "down"), point_moves("pg", "down")],
           "paper": [point_moves("gn", "still")]}),  # Table 3.14 has no chin row
-    27: ("Mouth Stretch", [point_moves("li", "down"), point_moves("sto_l", "down"), LIPS_PART],
+    27: ("Mouth Stretch", [point_moves("li", "down"), point_moves("sti", "down"), LIPS_PART],
          {"refined": [point_moves("gn", "down")]}),
 }
 REFINED_ONLY = {10, 24}
@@ -197,7 +197,7 @@ def test_unit_moves_points_as_facs_describes(rs_id: str, au: int):
 def test_mouth_stretch_drops_the_lower_lip_farther_than_jaw_drop(rs_id: str, identity: Identity):
     """AU27 pulls the jaw far down: its lower lip goes lower than AU26's."""
     rs, n = ruleset(rs_id), identity.neutral
-    for point in ("li", "sto_l"):
+    for point in ("li", "sti"):
         d26 = rs.displacement(n, {26: 1.0})[idx(point), 1]
         d27 = rs.displacement(n, {27: 1.0})[idx(point), 1]
         assert d27 > d26 + 1.0
@@ -224,7 +224,7 @@ PARTS = {
     "eye": {"ps", "pi", "or"},
     "crow's feet": {f"po{k}" for k in range(1, 10)},
     "nose": {"al", "ac"},
-    "mouth": {"ch", "ls", "li", "sto_u", "sto_l"},
+    "mouth": {"ch", "ls", "li", "sts", "sti"},
     "jaw": {"gn", "pg", "go"},
 }
 ALLOWED_PARTS = {

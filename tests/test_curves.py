@@ -97,7 +97,7 @@ def test_pupils_are_filled_discs_of_the_sampled_radius(rs_id: str, emotion: str,
     face, scene = scene_of(identity, emotion, rs_id)
     for circle in scene.circles:
         assert circle.filled
-        assert circle.radius == identity.measurements["pupil_r"]
+        assert circle.radius == identity.measurements["pupil_radius"]
         assert circle.center == pytest.approx(face.point(circle.name))
 
 

@@ -355,8 +355,8 @@ def test_paper_fear_and_surprise_share_the_open_jaw_mouth(identity: Identity):
     """Why the paper's fear read as surprise (its Table 4.1): both open the lips by the same AU26."""
     fear = express(identity, ExpressionSpec("fear", ruleset="paper"))
     surprise = express(identity, ExpressionSpec("surprise", ruleset="paper"))
-    assert dy(fear, "sto_l") == pytest.approx(dy(surprise, "sto_l"), rel=1e-12)
-    assert dy(fear, "sto_l") > 10.0
+    assert dy(fear, "sti") == pytest.approx(dy(surprise, "sti"), rel=1e-12)
+    assert dy(fear, "sti") > 10.0
 
 
 # --- transitions -------------------------------------------------------------------------------

@@ -198,7 +198,7 @@ def _relations(model) -> dict[str, object]:
         ("p2_l", {"pt:ex_l", "pt:n"}, {"ft_ft", "ex_ex"}),
         ("pupil_r", {"pt:en_r", "pt:n"}, {"pupil_se"}),
         ("sn", {"pt:n"}, {"n_sn"}),
-        ("li", {"pt:sto_l", "pt:n"}, {"sto_li"}),
+        ("li", {"pt:sti", "pt:n"}, {"sto_li"}),
         ("po5_l", {"pt:po4_l"}, set()),
     ],
 )
@@ -219,7 +219,7 @@ def test_every_bilateral_point_has_a_symmetry_relation(model) -> None:
     for base in bilateral:
         rel = rels[f"mirror:{base}"]
         assert rel.kind == "symmetry" and rel.nodes == (f"pt:{base}_l", f"pt:{base}_r")
-    assert not any(name.startswith("mirror:sto") for name in rels)  # sto_l is the lower stomion, not a side
+    assert not any(name.startswith("mirror:sto") for name in rels)  # sti is the lower stomion, not a side
 
 
 def test_every_relation_joins_existing_nodes(model) -> None:

@@ -80,10 +80,10 @@ def oracle(m: dict[str, float]) -> dict[str, tuple[float, float]]:
     # Table 3.6: ls = (n, n + n_sto - ls_sto) (printed with a capital N).
     p["ls"] = (x("n"), y("n") + m["n_sto"] - m["ls_sto"])
     # Table 3.6: sto = (n, ls + ls_sto), drawn twice (upper and lower lip) so the lips can part.
-    p["sto_u"] = (x("n"), y("ls") + m["ls_sto"])
-    p["sto_l"] = (x("n"), y("ls") + m["ls_sto"])
+    p["sts"] = (x("n"), y("ls") + m["ls_sto"])
+    p["sti"] = (x("n"), y("ls") + m["ls_sto"])
     # Table 3.6 prints li = ls + 2 ls_sto; Farkas' lower vermilion height sto_li is used instead.
-    p["li"] = (x("n"), y("sto_l") + m["sto_li"])
+    p["li"] = (x("n"), y("sti") + m["sto_li"])
     for s, k in SIDES:
         # Table 3.6: ch = (n -/+ ch_sto, ls + ls_sto).
         p[f"ch_{k}"] = (x("n") + s * m["ch_sto"], y("ls") + m["ls_sto"])
@@ -150,7 +150,7 @@ def oracle(m: dict[str, float]) -> dict[str, tuple[float, float]]:
     p["gn"] = (x("n"), y("n") + m["n_gn"])
     for s, k in SIDES:
         # Not in the paper: the gonion from Farkas' go-go, 40% of sto-gn below the mouth line (no height norm).
-        p[f"go_{k}"] = (x("n") + s * 0.5 * m["go_go"], y("sto_u") + 0.4 * m["sto_gn"])
+        p[f"go_{k}"] = (x("n") + s * 0.5 * m["go_go"], y("sts") + 0.4 * m["sto_gn"])
         # Not in the paper: the chin's sides, so the outline rounds the chin.
         p[f"pg_{k}"] = (x("n") + s * 0.18 * m["go_go"], y("gn") - 0.08 * m["sto_gn"])
     return p
@@ -166,7 +166,7 @@ TABLES = {
     "3.3": _both("p1", "p2", "os"),
     "3.4": _both("pp1", "or", "pp2"),
     "3.5": [*_both("mf", "al", "ac"), "sn"],
-    "3.6": ["ls", "sto_u", "sto_l", "li", *_both("ch")],
+    "3.6": ["ls", "sts", "sti", "li", *_both("ch")],
     "3.7": _both("pupil"),
     "3.8": _both(*(f"po{i}" for i in range(1, 10))),
     "3.9": [f"pt{i}_{row}" for row in "cmb" for i in range(1, 6)],
@@ -233,7 +233,7 @@ def test_table_3_7_pupils(mean_face, name: str) -> None:
     """Table 3.7: the pupils' centres, and the radius 0.4 ps_pi."""
     _check(mean_face, [name])
     ident, _ = mean_face  # the radius (raio) is a measurement
-    assert ident.measurements["pupil_r"] == pytest.approx(0.4 * ident.measurements["ps_pi"], abs=TOL)
+    assert ident.measurements["pupil_radius"] == pytest.approx(0.4 * ident.measurements["ps_pi"], abs=TOL)
 
 
 @pytest.mark.parametrize("name", TABLES["3.8"])
@@ -309,7 +309,7 @@ def test_left_is_drawn_on_the_image_right(profile: str) -> None:
             assert x > 0 and name.endswith("_l"), name
         elif side[name] == "r":
             assert x < 0 and name.endswith("_r"), name
-    for name in ("v", "n", "se", "tr", "sn", "ls", "sto_u", "sto_l", "li", "gn", "pt3_c", "pis1_c", "psn2_b"):
+    for name in ("v", "n", "se", "tr", "sn", "ls", "sts", "sti", "li", "gn", "pt3_c", "pis1_c", "psn2_b"):
         assert ident.point(name)[0] == 0.0, name
     assert ident.point("pt1_m")[0] > 0 > ident.point("pt5_m")[0]  # numbered from the subject's left
     assert ident.point("psn1_c")[0] > 0 > ident.point("psn3_c")[0]
@@ -342,7 +342,7 @@ def test_features_are_in_anatomical_order(many_faces) -> None:
             assert max(_y(face, f"ps_{k}"), _y(face, f"en_{k}")) < _y(face, f"pi_{k}") < _y(face, f"or_{k}")
             assert _y(face, f"pi_{k}") < _y(face, f"al_{k}") < _y(face, "sn")
             assert _y(face, f"ex_{k}") < _y(face, f"al_{k}")
-        assert _y(face, "sn") < _y(face, "ls") < _y(face, "sto_u") <= _y(face, "sto_l") < _y(face, "li")
+        assert _y(face, "sn") < _y(face, "ls") < _y(face, "sts") <= _y(face, "sti") < _y(face, "li")
         assert _y(face, "li") < _y(face, "pg_l") < _y(face, "gn")
         ys = [p[1] for p in face.values()]
         assert min(ys) == _y(face, "v") == 0.0 and max(ys) == _y(face, "gn")

@@ -153,7 +153,7 @@ def test_measured_rows_equal_the_collected_norms(cat, profile: str) -> None:
         ("n_gn", "n_sn + sn_gn", {"n_sn": 1.0, "sn_gn": 1.0}),
         ("ch_sto", "0.5*ch_ch", {"ch_ch": 0.5}),
         ("pupil_se", "0.5*ipd", {"ipd": 0.5}),
-        ("pupil_r", "0.4*ps_pi", {"ps_pi": 0.4}),
+        ("pupil_radius", "0.4*ps_pi", {"ps_pi": 0.4}),
         ("n_g", "tr_n - tr_g", {"tr_n": 1.0, "tr_g": -1.0}),
         ("v_tr", "v_n - tr_n", {"v_n": 1.0, "tr_n": -1.0}),
     ],
@@ -295,7 +295,7 @@ BROKEN = {
     "unknown role of a split part": _set("measurements.csv", ("en_ex",), "role", "remainder"),
     "unknown role of a measurement a derived one uses": _set("measurements.csv", ("ch_ch",), "role", "sample"),
     "derived formula naming an unknown measurement": _set("measurements.csv", ("ch_sto",), "formula", "0.5*ch_chh"),
-    "non-linear derived formula": _set("measurements.csv", ("pupil_r",), "formula", "ps_pi*ps_pi"),
+    "non-linear derived formula": _set("measurements.csv", ("pupil_radius",), "formula", "ps_pi*ps_pi"),
     "non-linear formula of a measurement a derived one uses": _set("measurements.csv", ("pi_or",), "formula", "ps_pi*ps_pi"),
     "formula on a sampled measurement": _set("measurements.csv", ("al_al",), "formula", "2*mf_mf"),
     # whole-file checks name the file and the measurement (not a row)

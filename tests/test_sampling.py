@@ -54,7 +54,7 @@ def test_split_relations_hold_exactly(drawn, total: str, parts: dict[str, float]
         ("n_sto", lambda m: m["n_sn"] + m["sn_sto"]),
         ("ch_sto", lambda m: m["ch_ch"] / 2),
         ("pupil_se", lambda m: m["ipd"] / 2),
-        ("pupil_r", lambda m: 0.4 * m["ps_pi"]),
+        ("pupil_radius", lambda m: 0.4 * m["ps_pi"]),
         ("pi_or", lambda m: 0.8 * m["ps_pi"]),
         ("ac_ac", lambda m: 0.89 * m["al_al"]),
         ("tr_g", lambda m: 0.836 * m["tr_n"]),

@@ -50,7 +50,7 @@ def _eye_opening(face: ExpressedFace, side: str) -> np.ndarray:
 def build_scene(face: ExpressedFace) -> Scene:
     strokes: list[Stroke] = []
     circles: list[Circle] = []
-    radius = face.identity.measurements["pupil_r"]
+    radius = face.identity.measurements["pupil_radius"]
     index, bounds = _layout(tuple(c.name for c in face.curves))
     points = face.points[index]
     widths = face.widths
