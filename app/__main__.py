@@ -16,8 +16,6 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import tempfile
-import zipfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -103,26 +101,25 @@ def _counting(render: Callable[[dict, str], bytes], progress: Progress) -> Calla
 
 def cmd_forms(args: argparse.Namespace) -> int:
     from app.forms import stream_zip
+    from app.forms.exports import bundle_members
 
     service = _service()
     spec = _read_spec(args.spec)
     form_set = service.form_set(spec)
     formats = tuple(args.images.split(",")) if args.images else (spec.image_format,)
     progress = Progress(len({i.key for i in form_set.items()}) * len(formats))
-    chunks = stream_zip(form_set, _counting(service.render_form_image, progress), formats)
+    render = _counting(service.render_form_image, progress)
     out = Path(args.output)
     if out.suffix.lower() == ".zip":
         with open(out, "wb") as f:
-            f.writelines(chunks)
-        progress.close()
+            f.writelines(stream_zip(form_set, render, formats))
     else:
-        with tempfile.TemporaryFile() as tmp:
-            for chunk in chunks:
-                tmp.write(chunk)
-            progress.close()
-            tmp.seek(0)
-            with zipfile.ZipFile(tmp) as archive:
-                archive.extractall(out)
+        # The same files as the ZIP, written one by one into the folder tree.
+        for name, data in bundle_members(form_set, render, formats, []):
+            path = out / name
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_bytes(data)
+    progress.close()
     print(f"{out}: {len(form_set.versions)} versions, set key {form_set.key}", file=sys.stderr)
     return 0
 

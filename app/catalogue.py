@@ -6,25 +6,18 @@ drift from what is drawn.
 
 from __future__ import annotations
 
-import csv
 from functools import cache
 from typing import Any
 
 from app.grammar.actions import rulesets
-from app.grammar.emotions import emotion_catalogue
+from app.grammar.emotions import emotion_catalogue, load_action_units
 from app.grammar.face_model import face_model
-from app.grammar.norms import DATA_DIR, catalogue
-
-
-@cache
-def _action_unit_rows() -> tuple[dict[str, str], ...]:
-    with open(DATA_DIR / "action_units.csv", newline="", encoding="utf-8") as f:
-        return tuple(csv.DictReader(f))
+from app.grammar.norms import catalogue
 
 
 @cache
 def action_unit_names() -> dict[int, str]:
-    return {int(r["au"]): r["name"] for r in _action_unit_rows()}
+    return {u.number: u.name for u in load_action_units()}
 
 
 def _percent(vector: dict[int, float]) -> dict[str, float]:
@@ -48,15 +41,15 @@ def emotions_doc() -> dict[str, Any]:
 def action_units_doc() -> dict[str, Any]:
     rs = rulesets()
     items = []
-    for row in _action_unit_rows():
-        au = int(row["au"])
+    for unit in load_action_units():
+        au = unit.number
         rules = {}
         for r in rs.rulesets.values():
             rules[r.id] = [{"unit": "+".join(map(str, rule.units)), "target": rule.target, "axis": rule.axis,
                             "alpha": rule.alpha, "span": rule.span, "form": rule.form, "row": rule.row,
                             "note": rule.note} for rule in r.rules if au in rule.units]
-        items.append({"number": au, "name": row["name"], "description": row["description"],
-                      "source": row["source"], "rules": rules})
+        items.append({"number": au, "name": unit.name, "description": unit.description,
+                      "source": unit.source, "rules": rules})
     spans = [{"name": s.name, "from": s.a, "to": s.b, "axis": s.axis, "description": s.description}
              for s in rs.spans.values()]
     return {"action_units": items, "spans": spans,

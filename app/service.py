@@ -14,8 +14,6 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from functools import cache
 
-import numpy as np
-
 from app.bodies import AnalysisQuery, AnalysisRequest, FormsQuery
 from app.cache import Body, ByteLRU
 from app.catalogue import action_units_doc, emotions_doc, grammar_doc, populations_doc, rulesets_doc
@@ -37,6 +35,7 @@ from app.forms import (
 )
 from app.forms.answers import AnswerFormatError
 from app.grammar.expression import express
+from app.grammar.expression import transition_schedule as expression_schedule
 from app.grammar.identity import build_identity
 from app.manifest import dumps, face_manifest
 from app.params import FaceQuery, TransitionQuery, face_from_params, normalized
@@ -87,13 +86,9 @@ def transition_schedule(start: str, end: str, peak: float, steps: int) -> list[t
     `end` from 0, frames evenly spaced in intensity; the turning point is the neutral face.
     Intensities are rounded as in a URL.
     """
-    frames = []
-    for t in np.linspace(0.0, 2.0, steps):
-        emotion, k, phase = (start, 1.0 - t, "from") if t <= 1.0 else (end, t - 1.0, "to")
-        if k == 0.0:  # the turning point is the neutral face itself, as in the model
-            emotion = "neutral"
-        frames.append((emotion, normalized(peak * k), phase))
-    return frames
+    emotion = {"from": start, "to": end, "neutral": "neutral"}
+    return [(emotion[phase], normalized(peak * k), "from" if phase == "neutral" else phase)
+            for phase, k in expression_schedule(steps)]
 
 
 class Service:

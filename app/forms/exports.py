@@ -90,7 +90,7 @@ def _distinct_images(form_set: FormSet) -> dict[str, FormItem]:
     return first
 
 
-def _bundle_members(form_set: FormSet, render: Render, formats: Sequence[str],
+def bundle_members(form_set: FormSet, render: Render, formats: Sequence[str],
                     files: list[dict[str, Any]]) -> Iterator[tuple[str, bytes]]:
     def member(path: str, data: bytes, kind: str) -> tuple[str, bytes]:
         files.append({"path": path, "kind": kind, "bytes": len(data),
@@ -154,4 +154,4 @@ def stream_zip(form_set: FormSet, render: Render, formats: Sequence[str] = ("png
     if len(set(formats)) != len(formats):
         raise ValueError(f"formats={list(formats)!r} lists a format twice")
     files: list[dict[str, Any]] = []
-    yield from stream_members(_bundle_members(form_set, render, formats, files), compresslevel)
+    yield from stream_members(bundle_members(form_set, render, formats, files), compresslevel)

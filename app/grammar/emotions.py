@@ -13,6 +13,7 @@ brows at 70% with disgust's nose wrinkle at 30%.
 
 from __future__ import annotations
 
+import csv
 import json
 import re
 from collections.abc import Mapping
@@ -71,9 +72,29 @@ class EmotionCatalogue:
         return variants[variant_id]
 
 
+@dataclass(frozen=True)
+class ActionUnit:
+    number: int
+    name: str
+    description: str  # the appearance FACS describes (paper Table 2.1, or the FACS Manual for new units)
+    source: str
+
+
+@lru_cache(maxsize=1)
+def load_action_units(path: Path = DATA_DIR / "action_units.csv") -> tuple[ActionUnit, ...]:
+    with open(path, newline="", encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    units = []
+    for line, row in enumerate(rows, start=2):
+        try:
+            units.append(ActionUnit(int(row["au"]), row["name"], row["description"], row["source"]))
+        except (KeyError, TypeError, ValueError):
+            raise ExpressionError(f"{path.name} row {line}: expected au (a number), name, description, source") from None
+    return tuple(units)
+
+
 def load_action_unit_numbers(path: Path = DATA_DIR / "action_units.csv") -> tuple[int, ...]:
-    lines = path.read_text(encoding="utf-8").splitlines()[1:]
-    return tuple(int(line.split(",", 1)[0]) for line in lines if line.strip())
+    return tuple(u.number for u in load_action_units(path))
 
 
 def parse_facs(text: str, letters: Mapping[str, float], known: tuple[int, ...], where: str) -> dict[int, float]:

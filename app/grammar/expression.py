@@ -134,21 +134,32 @@ def _width(curve: Curve, vector: Mapping[int, float]) -> float:
     return LINE_WIDTH_MM * min(1.0, max((vector.get(au, 0.0) for au in curve.fades_with), default=0.0))
 
 
-def transition(identity: Identity, start: ExpressionSpec, end: ExpressionSpec, steps: int) -> list[ExpressedFace]:
-    """`steps` faces from `start` to `end` through neutral (paper section 3.3.1).
+def transition_schedule(steps: int) -> list[tuple[str, float]]:
+    """(phase, fraction of the peak intensity) of each frame of a transition.
 
-    The first half lowers `start`'s intensity to 0, the second raises `end`'s from 0; the
-    middle frame is the neutral face. Frames are evenly spaced in intensity.
+    Phases: "from" lowers the start expression to 0, "neutral" is the turning point (an odd
+    number of steps lands on it exactly), "to" raises the end expression from 0; the frames
+    are evenly spaced in intensity (paper section 3.3.1).
     """
     if steps < 2:
         raise ExpressionError(f"a transition needs at least 2 steps, got {steps}")
-    t = np.linspace(0.0, 2.0, steps)
+    out = []
+    for t in np.linspace(0.0, 2.0, steps):
+        phase, k = ("from", 1.0 - t) if t <= 1.0 else ("to", t - 1.0)
+        out.append(("neutral" if k == 0.0 else phase, float(k)))
+    return out
+
+
+def transition(identity: Identity, start: ExpressionSpec, end: ExpressionSpec, steps: int) -> list[ExpressedFace]:
+    """`steps` faces from `start` to `end` through the neutral face (see `transition_schedule`)."""
     frames = []
-    for ti in t:
-        source, k = (start, 1.0 - ti) if ti <= 1.0 else (end, ti - 1.0)
-        if k == 0.0:  # the turning point is the neutral face itself, not an emotion at 0
-            source = ExpressionSpec("neutral", 0.0, None, None, None, source.ruleset)
-        frames.append(express(identity, _at(source, source.intensity * k)))
+    for phase, k in transition_schedule(steps):
+        if phase == "neutral":
+            spec = ExpressionSpec("neutral", 0.0, None, None, None, start.ruleset)
+        else:
+            source = start if phase == "from" else end
+            spec = _at(source, source.intensity * k)
+        frames.append(express(identity, spec))
     return frames
 
 
