@@ -1,0 +1,47 @@
+"""Time to export a whole form set as a ZIP of 512 px PNGs, as POST /v1/forms?format=zip does.
+
+Usage: python scripts/bench_forms.py [--versions 10] [--repeat 3]
+
+For each identity policy (one face for the set, one per version, one per item) prints the
+number of distinct images, the ZIP's size and the best of `--repeat` wall-clock times, each
+with a fresh render cache (every image rendered, nothing reused between runs).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from app.forms import FormSpec, stream_zip
+from app.service import Service
+
+
+def export(spec: FormSpec) -> tuple[int, int, float]:
+    service = Service(cache_bytes=0)
+    start = time.perf_counter()
+    form_set = service.form_set(spec)
+    size = sum(len(chunk) for chunk in stream_zip(form_set, service.render_form_image, ("png",)))
+    return len({i.key for i in form_set.items()}), size, time.perf_counter() - start
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--versions", type=int, default=10)
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args()
+    export(FormSpec(versions=1))  # load the model once
+    print(f"ZIP of 512 px PNGs, {args.versions} versions of the paper's 31-item form, best of {args.repeat}")
+    print("| identity policy | images | ZIP | time |\n|---|---|---|---|")
+    for policy in ("set", "version", "item"):
+        spec = FormSpec(versions=args.versions, identity=policy, size=512, image_format="png")
+        runs = [export(spec) for _ in range(args.repeat)]
+        images, size, _ = runs[0]
+        print(f"| {policy} | {images} | {size / 1e6:.1f} MB | {min(r[2] for r in runs):.2f} s |")
+
+
+if __name__ == "__main__":
+    main()
