@@ -21,6 +21,7 @@ paths:
       - $ref: "#/components/parameters/seed"
       - $ref: "#/components/parameters/ruleset"
       - $ref: "#/components/parameters/population"
+      - $ref: "#/components/parameters/asymmetry"
       - $ref: "#/components/parameters/size"
       - $ref: "#/components/parameters/stroke"
       - $ref: "#/components/parameters/background"
@@ -74,6 +75,7 @@ paths:
       - $ref: "#/components/parameters/seed"
       - $ref: "#/components/parameters/ruleset"
       - $ref: "#/components/parameters/population"
+      - $ref: "#/components/parameters/asymmetry"
       - $ref: "#/components/parameters/size"
       - $ref: "#/components/parameters/stroke"
       - $ref: "#/components/parameters/background"
@@ -120,6 +122,7 @@ paths:
       - $ref: "#/components/parameters/seed"
       - $ref: "#/components/parameters/ruleset"
       - $ref: "#/components/parameters/population"
+      - $ref: "#/components/parameters/asymmetry"
       - $ref: "#/components/parameters/size"
       - $ref: "#/components/parameters/stroke"
       - $ref: "#/components/parameters/background"
@@ -167,6 +170,7 @@ paths:
       - $ref: "#/components/parameters/seed"
       - $ref: "#/components/parameters/ruleset"
       - $ref: "#/components/parameters/population"
+      - $ref: "#/components/parameters/asymmetry"
       - $ref: "#/components/parameters/size"
       - $ref: "#/components/parameters/stroke"
       - $ref: "#/components/parameters/background"
@@ -213,6 +217,7 @@ paths:
       - $ref: "#/components/parameters/seed"
       - $ref: "#/components/parameters/ruleset"
       - $ref: "#/components/parameters/population"
+      - $ref: "#/components/parameters/asymmetry"
       - $ref: "#/components/parameters/size"
       - $ref: "#/components/parameters/stroke"
       - $ref: "#/components/parameters/background"
@@ -266,6 +271,7 @@ paths:
       - $ref: "#/components/parameters/seed"
       - $ref: "#/components/parameters/ruleset"
       - $ref: "#/components/parameters/population"
+      - $ref: "#/components/parameters/asymmetry"
       - $ref: "#/components/parameters/size"
       - $ref: "#/components/parameters/stroke"
       - $ref: "#/components/parameters/background"
@@ -312,6 +318,7 @@ paths:
       - $ref: "#/components/parameters/seed"
       - $ref: "#/components/parameters/ruleset"
       - $ref: "#/components/parameters/population"
+      - $ref: "#/components/parameters/asymmetry"
       - $ref: "#/components/parameters/size"
       - $ref: "#/components/parameters/stroke"
       - $ref: "#/components/parameters/background"
@@ -359,6 +366,7 @@ paths:
       - $ref: "#/components/parameters/seed"
       - $ref: "#/components/parameters/ruleset"
       - $ref: "#/components/parameters/population"
+      - $ref: "#/components/parameters/asymmetry"
       - $ref: "#/components/parameters/size"
       - $ref: "#/components/parameters/stroke"
       - $ref: "#/components/parameters/background"
@@ -401,6 +409,7 @@ paths:
       - $ref: "#/components/parameters/intensity"
       - $ref: "#/components/parameters/seed"
       - $ref: "#/components/parameters/population"
+      - $ref: "#/components/parameters/asymmetry"
       - $ref: "#/components/parameters/ruleset"
       - $ref: "#/components/parameters/transition_format"
       - $ref: "#/components/parameters/size"
@@ -877,6 +886,16 @@ components:
         - naw-18-25-male
         - naw-18-25
         default: naw-18-25
+    asymmetry:
+      name: asymmetry
+      in: query
+      required: false
+      description: "a number 0..1 (0: a symmetric face; 1: each side of each part moves by about one SD on its own)"
+      schema:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0
     size:
       name: size
       in: query

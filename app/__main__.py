@@ -22,7 +22,7 @@ from pathlib import Path
 from app.problems import Problem
 
 FACE_OPTIONS = ("emotion", "intensity", "seed", "format", "size", "aus", "blend", "variant", "ruleset",
-                "population", "stroke", "background", "line_width", "padding", "crop")
+                "population", "asymmetry", "stroke", "background", "line_width", "padding", "crop")
 
 
 class Progress:

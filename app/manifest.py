@@ -92,7 +92,7 @@ def face_manifest(query: FaceQuery, face: ExpressedFace, scene: Scene, key: str)
         "action_units": [{"au": au, "name": names.get(au, ""), "intensity_percent": v * 100}
                          for au, v in sorted(face.vector.items())],
         "applied_units": face.applied_units,
-        "identity": {"seed": identity.seed, "population": {"id": identity.population.id,
+        "identity": {"seed": identity.seed, "asymmetry": identity.asymmetry, "population": {"id": identity.population.id,
                                                            "label": identity.population.label},
                      "profile": identity.profile, "sex": identity.sex},
         "measurements_mm": dict(sorted(identity.measurements.items())),

@@ -65,6 +65,7 @@ def _param_schemas() -> dict[str, dict[str, Any]]:
         "variant": _string(32, examples=["random", "table-2.2"]),
         "ruleset": {"type": "string", "enum": list(rulesets().rulesets), "default": d["ruleset"]},
         "population": {"type": "string", "enum": list(catalogue().populations), "default": d["population"]},
+        "asymmetry": {"type": "number", "minimum": 0, "maximum": 1, "default": d["asymmetry"]},
         "stroke": _string(32, default=d["stroke"], examples=["#333333", "navy"]),
         "background": _string(32, default=d["background"], examples=["#ffffff", "transparent"]),
         "line_width": {"type": "number", "minimum": LINE_WIDTH_RANGE[0], "maximum": LINE_WIDTH_RANGE[1],
@@ -238,7 +239,7 @@ def document() -> dict[str, Any]:
         for fmt in (None, *FORMATS):
             path = f"{'/v1' if versioned else ''}/faces{'.' + fmt if fmt else ''}"
             paths[path] = _face_operation(fmt, versioned)
-    transition = ["from", "to", "steps", "intensity", "seed", "population", "ruleset", "transition_format",
+    transition = ["from", "to", "steps", "intensity", "seed", "population", "asymmetry", "ruleset", "transition_format",
                   "size", "stroke", "background", "line_width", "padding", "crop"]
     paths["/v1/transitions"] = _json_get("transitions", "The frames of a transition through neutral",
                                          "Transition", "faces", [_ref(n) for n in transition])

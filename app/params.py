@@ -150,6 +150,8 @@ def identity_params() -> dict[str, Param]:
         Param("seed", 128, f"an integer 0..{SEED_MAX}, or any other text (hashed into a seed)", seed),
         Param("ruleset", 32, ", ".join(rulesets().rulesets), lambda t: ruleset(t).id),
         Param("population", 64, ", ".join(catalogue().populations), lambda t: population(t).id),
+        Param("asymmetry", 16, "a number 0..1 (0: a symmetric face; 1: each side of each part moves "
+              "by about one SD on its own)", lambda t: number(t, 0, 1, OPTION_DECIMALS)),
     )}
 
 
@@ -182,14 +184,16 @@ def defaults() -> dict[str, Any]:
     return {
         "emotion": "neutral", "intensity": 100, "seed": 0, "format": "svg", "size": opts.size,
         "aus": None, "blend": None, "variant": None,
-        "ruleset": rulesets().default, "population": catalogue().default_population,
+        "ruleset": rulesets().default, "population": catalogue().default_population, "asymmetry": 0,
         "stroke": opts.stroke, "background": opts.background, "line_width": 1, "padding": opts.padding,
         "crop": opts.crop,
     }
 
 
 DRAWING = ("size", "stroke", "background", "line_width", "padding", "crop")
-URL_ORDER = ("emotion", "blend", "aus", "variant", "intensity", "seed", "population", "ruleset", *DRAWING)
+URL_ORDER = ("emotion", "blend", "aus", "variant", "intensity", "seed", "population", "asymmetry", "ruleset",
+             *DRAWING)
+OMITTED_WHEN_DEFAULT = (*DRAWING, "asymmetry")
 
 
 @dataclass(frozen=True)
@@ -206,6 +210,7 @@ class FaceQuery:
     variant: str | None
     ruleset: str
     population: str
+    asymmetry: int | float
     stroke: str
     background: str  # #rrggbb or "transparent"
     line_width: int | float
@@ -239,7 +244,7 @@ class FaceQuery:
         """The canonical query, without format: identity always, drawing options when not default."""
         values, base = self.canonical(), defaults()
         pairs = [(n, values[n]) for n in URL_ORDER if values[n] is not None
-                 and (n not in DRAWING or n == "size" or values[n] != base[n])]
+                 and (n not in OMITTED_WHEN_DEFAULT or n == "size" or values[n] != base[n])]
         return urlencode(pairs)
 
     def url(self, versioned: bool = True) -> str:

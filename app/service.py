@@ -116,7 +116,7 @@ class Service:
             options = query.render_options()
             return render_png(self.face(query.with_format("svg")).content, options.size, png_mode(options))
         try:
-            face = express(build_identity(query.seed, query.population), query.expression())
+            face = express(build_identity(query.seed, query.population, float(query.asymmetry)), query.expression())
         except ValueError as exc:  # validated already; a model change could still refuse a value
             raise Problem(400, "invalid-parameter", "Invalid request parameter", (Issue(None, str(exc)),)) from exc
         scene = build_scene(face)

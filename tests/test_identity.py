@@ -221,3 +221,42 @@ def test_cached_identity_cannot_be_changed_by_a_caller() -> None:
             ident.neutral[0, 0] = 99.0
     finally:
         build_identity.cache_clear()
+
+
+# --- asymmetry (off unless asked for) ---------------------------------------------------------------
+
+def _mirror_error(ident) -> float:
+    """Largest departure from mirror symmetry over the bilateral points, in mm."""
+    worst = 0.0
+    for name in ident.names:
+        if name.endswith("_l") and name[:-2] + "_r" in ident.names:
+            (xl, yl), (xr, yr) = ident.point(name), ident.point(name[:-2] + "_r")
+            worst = max(worst, abs(xl + xr), abs(yl - yr))
+    return worst
+
+
+@pytest.mark.parametrize("seed", [0, 7, "alice"])
+def test_asymmetry_breaks_the_mirror_only_when_asked(seed) -> None:
+    assert _mirror_error(build_identity(seed)) < 1e-9
+    assert _mirror_error(build_identity(seed, None, 0.5)) > 0.05
+
+
+@pytest.mark.parametrize("seed", [3, 11])
+def test_asymmetry_scales_one_fixed_pattern_within_two_sd(seed) -> None:
+    base = build_identity(seed)
+    half, full = build_identity(seed, None, 0.5), build_identity(seed, None, 1.0)
+    np.testing.assert_allclose(full.neutral - base.neutral, 2 * (half.neutral - base.neutral), atol=1e-12)
+    assert np.abs(full.neutral - base.neutral).max() <= 2 * 1.5 + 1e-9  # 2 SD of the widest part (outline, x)
+    assert dict(full.measurements) == dict(base.measurements)  # the same person, its sides moved
+
+
+def test_asymmetry_leaves_the_midline_alone() -> None:
+    base, asym = build_identity(5), build_identity(5, None, 1.0)
+    for name in ("v", "n", "sn", "ls", "sts", "sti", "li", "gn", "tr", "se"):
+        assert asym.point(name) == base.point(name)
+
+
+@pytest.mark.parametrize("value", [-0.1, 1.01])
+def test_asymmetry_out_of_range_is_rejected(value: float) -> None:
+    with pytest.raises(PopulationError, match="0-1"):
+        build_identity(1, None, value)

@@ -253,3 +253,13 @@ def test_cache_fills_and_hits(app, client: TestClient) -> None:
     hits = cache.hits
     client.get("/v1/faces.svg?emotion=fear&seed=424242")  # same parameters in another order
     assert cache.hits == hits + 1
+
+
+def test_asymmetry_draws_another_face_of_the_same_person(client: TestClient) -> None:
+    sym = client.get("/v1/faces.svg?seed=4")
+    asym = client.get("/v1/faces.svg?seed=4&asymmetry=0.5")
+    assert asym.status_code == 200 and asym.content != sym.content
+    assert asym.headers["etag"] != sym.headers["etag"]
+    manifest = client.get("/v1/faces.json?seed=4&asymmetry=0.5").json()
+    assert manifest["identity"]["asymmetry"] == 0.5
+    assert manifest["measurements_mm"] == client.get("/v1/faces.json?seed=4").json()["measurements_mm"]

@@ -22,8 +22,8 @@ def problem(query: str, suffix: str | None = None) -> Problem:
 def test_defaults_are_filled_in() -> None:
     assert canon("") == {
         "emotion": "neutral", "intensity": 100, "seed": 0, "format": "svg", "size": 512, "aus": None,
-        "blend": None, "variant": None, "ruleset": "refined", "population": "naw-18-25", "stroke": "#000000",
-        "background": "#ffffff", "line_width": 1, "padding": 0.04, "crop": "head",
+        "blend": None, "variant": None, "ruleset": "refined", "population": "naw-18-25", "asymmetry": 0,
+        "stroke": "#000000", "background": "#ffffff", "line_width": 1, "padding": 0.04, "crop": "head",
     }
 
 
@@ -153,3 +153,15 @@ def test_transition_query() -> None:
     assert info.value.issues[0].parameter == "from"
     with pytest.raises(Problem):
         parse_transition("from=anger&to=fear&emotion=anger")
+
+
+@pytest.mark.parametrize(("text", "value"), [("0", 0), ("0.5", 0.5), ("1", 1), ("0.1234", 0.123)])
+def test_asymmetry_is_an_identity_parameter(text: str, value: float) -> None:
+    q = face_from_query(f"seed=4&asymmetry={text}")
+    assert q.asymmetry == value
+    assert ("asymmetry=" in q.query_string()) == (value != 0)  # a symmetric face keeps its short URL
+
+
+@pytest.mark.parametrize("text", ["-0.1", "1.5", "x", "nan"])
+def test_asymmetry_out_of_range_is_a_problem(text: str) -> None:
+    assert problem(f"asymmetry={text}").issues[0].parameter == "asymmetry"

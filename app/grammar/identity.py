@@ -1,23 +1,29 @@
 """A face's identity: its seed, population profile, sampled measurements and neutral landmarks.
 
-The seed is the identity. Everything here depends only on (seed, population): the emotion,
-intensity, rule set and output format of a request never reach it, so one character keeps
-its face across every expression (the tests pin this).
+The seed is the identity. Everything here depends only on (seed, population, asymmetry):
+the emotion, intensity, rule set and output format of a request never reach it, so one
+character keeps its face across every expression (the tests pin this).
+
+Faces are symmetric unless asymmetry is asked for: then each side of each part (brow, eye,
+nostril, mouth corner, outline; `data/asymmetry.csv`) moves on its own by a seeded offset,
+`asymmetry` times the part's SD, truncated at 2 SD.
 """
 
 from __future__ import annotations
 
+import csv
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import lru_cache
 from types import MappingProxyType
 
 import numpy as np
+from scipy.special import ndtr, ndtri
 
 from app.grammar.andor import ParseGraph
 from app.grammar.face_model import face_model
 from app.grammar.landmarks import landmark_model
-from app.grammar.norms import Population, catalogue
+from app.grammar.norms import DATA_DIR, Population, catalogue
 from app.grammar.sampling import MeasurementSampler
 from app.grammar.seeding import Streams, normalize_seed
 
@@ -34,6 +40,7 @@ class Identity:
     measurements: Mapping[str, float]
     names: tuple[str, ...]  # landmark names, subject's left = "_l"
     neutral: np.ndarray  # (P, 2) mm, origin at the vertex, y down
+    asymmetry: float = 0.0
     # Per-identity values that later stages derive once (e.g. the drawing's frame per rule set).
     memo: dict = field(default_factory=dict, compare=False, repr=False)
 
@@ -79,15 +86,49 @@ def choose_profile(pop: Population, streams: Streams) -> str:
 
 
 @lru_cache(maxsize=2048)
-def build_identity(seed: int | str, population_id: str | None = None) -> Identity:
+def build_identity(seed: int | str, population_id: str | None = None, asymmetry: float = 0.0) -> Identity:
     """The identity of a seed in a population (cached: games reuse a character across emotions)."""
+    if not 0.0 <= asymmetry <= 1.0:
+        raise PopulationError(f"asymmetry {asymmetry!r} is out of range; expected 0-1")
     pop = population(population_id)
     streams = Streams(normalize_seed(seed))
     profile = choose_profile(pop, streams)
     sampler = _sampler(profile)
     values = sampler.sample(streams)
+    points = landmark_model().positions(values)
+    if asymmetry > 0.0:
+        points = points + asymmetry * _asymmetry_offsets(streams)
     return _frozen(Identity(streams.seed, pop, profile, sampler.as_dict(values), landmark_model().names,
-                            landmark_model().positions(values)))
+                            points, float(asymmetry)))
+
+
+@lru_cache(maxsize=1)
+def _asymmetry_model() -> tuple[np.ndarray, np.ndarray, list[str]]:
+    """(group of each point or -1, SD per group side and axis as rows, stream names per row)."""
+    names = landmark_model().names
+    group = np.full(len(names), -1, dtype=np.intp)
+    sds, streams = [], []
+    with open(DATA_DIR / "asymmetry.csv", newline="", encoding="utf-8") as f:
+        for line, row in enumerate(csv.DictReader(f), start=2):
+            for side in ("l", "r"):
+                k = len(sds)
+                for base in row["points"].split():
+                    name = f"{base}_{side}"
+                    if name not in names:
+                        raise PopulationError(f"asymmetry.csv row {line}: unknown bilateral point {base!r}")
+                    group[names.index(name)] = k
+                sds.append((float(row["sd_x_mm"]), float(row["sd_y_mm"])))
+                streams.append(f"asymmetry:{row['group']}_{side}")
+    return group, np.array(sds), streams
+
+
+def _asymmetry_offsets(streams: Streams) -> np.ndarray:
+    group, sds, names = _asymmetry_model()
+    u = np.array([streams.uniforms(n, 2) for n in names])  # (groups, 2)
+    # Truncated at 2 SD: the inverse CDF of a uniform squeezed into [Phi(-2), Phi(2)].
+    z = ndtri(ndtr(-2.0) + u * (ndtr(2.0) - ndtr(-2.0)))
+    per_group = np.vstack([z * sds, np.zeros((1, 2))])
+    return per_group[group]
 
 
 def _frozen(identity: Identity) -> Identity:
