@@ -12,7 +12,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 
-@dataclass(frozen=True)
+# Strokes and circles are made afresh for every face (about 40 per face), so they are plain
+# slotted dataclasses: a frozen dataclass's __init__ costs four times as much.
+@dataclass(slots=True)
 class Stroke:
     """A smooth curve that passes through its control points (an interpolating spline)."""
 
@@ -23,7 +25,7 @@ class Stroke:
     kind: str = "feature"  # "feature" | "wrinkle" | "contour"
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class Circle:
     name: str
     center: tuple[float, float]
