@@ -272,3 +272,16 @@ def test_no_answers_gives_empty_tables(form_set: FormSet) -> None:
     assert result.counts.respondents == 0
     assert all(p is None for row in result.confusion.row_percent for p in row)
     assert result.consistency.overall.percent == {"<25%": None, "26-50%": None, "51-75%": None, ">75%": None}
+
+
+def test_bare_cr_line_endings_are_read() -> None:
+    """Excel's "CSV (Macintosh)" ends lines with a bare CR."""
+    form_set = build_form_set(FormSpec(versions=1), fake_face_key)
+    text = "respondent,version,position,answer\r" + "".join(f"r1,1,{p},anger\r" for p in range(1, 32))
+    assert analyse(text, form_set).counts.answers == 31
+
+
+def test_an_oversized_field_is_an_answer_format_error() -> None:
+    form_set = build_form_set(FormSpec(versions=1), fake_face_key)
+    with pytest.raises(AnswerFormatError, match="cannot be read"):
+        analyse("respondent,version,position,answer\nr1,1,1," + "x" * 140_000 + "\n", form_set)

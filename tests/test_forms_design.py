@@ -233,3 +233,19 @@ def test_repeats_can_be_disabled(value: object) -> None:
 def test_unsatisfiable_orders_raise_a_clear_error(spec: dict, fragment: str) -> None:
     with pytest.raises(ConstraintError, match=re.escape(fragment)):
         build(**spec)
+
+
+@pytest.mark.parametrize("practice_emotions", [["neutral"], ["neutral", "anger"]])
+def test_the_first_test_item_differs_from_the_last_practice_item(practice_emotions: list[str]) -> None:
+    spec = FormSpec(practice_items=len(practice_emotions), practice_emotions=practice_emotions, versions=200)
+    fs = build_form_set(spec, fake_face_key)
+    for version in fs.versions:
+        last_practice = [i for i in version.items if i.practice][-1]
+        first_test = next(i for i in version.items if not i.practice)
+        assert first_test.emotion != last_practice.emotion, version.version
+
+
+@pytest.mark.parametrize("base_url", ["/v1/a,b", '/v1/a"b'])
+def test_base_url_may_not_hold_what_a_csv_cell_cannot(base_url: str) -> None:
+    with pytest.raises(ValidationError, match="base_url"):
+        FormSpec(base_url=base_url)

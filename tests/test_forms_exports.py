@@ -147,8 +147,11 @@ def test_zip_holds_every_image_once_and_a_manifest(form_set: FormSet, formats: t
             assert hashlib.sha256(archive.read(entry["path"])).hexdigest() == entry["sha256"]
         assert sorted(img["key"] for img in manifest["images"]) == sorted(keys)
         for info in archive.infolist():
-            stored = info.filename.endswith(".png")
-            assert info.compress_type == (zipfile.ZIP_STORED if stored else zipfile.ZIP_DEFLATED)
+            # Deflated throughout (PNGs at level 0): streaming readers refuse stored members
+            # whose sizes follow in a data descriptor.
+            assert info.compress_type == zipfile.ZIP_DEFLATED
+            if info.filename.endswith(".png"):
+                assert info.compress_size >= info.file_size
             assert info.date_time == (1980, 1, 1, 0, 0, 0)
         jspsych = json.loads(archive.read(f"jspsych/{versions[0]}.json"))
         assert set(jspsych["preload"]) <= set(names)

@@ -97,9 +97,17 @@ def _records(answers: str | bytes | Iterable[Mapping]) -> Iterable[tuple[int | N
 
 
 def _csv_records(text: str) -> Iterable[tuple[int | None, dict[str, str]]]:
-    first = text.split("\n", 1)[0]
+    try:
+        yield from _csv_rows(text)
+    except csv.Error as exc:
+        raise AnswerFormatError(f"the answers CSV cannot be read: {exc}") from None
+
+
+def _csv_rows(text: str) -> Iterable[tuple[int | None, dict[str, str]]]:
+    first = text.replace("\r\n", "\n").replace("\r", "\n").split("\n", 1)[0]
     delimiter = max(",;\t", key=first.count)
-    reader = csv.reader(io.StringIO(text), delimiter=delimiter)
+    # newline="" lets the csv module read any line ending, bare CR (old Mac Excel) included.
+    reader = csv.reader(io.StringIO(text, newline=""), delimiter=delimiter)
     header = next(reader, None)
     if header is None:
         raise AnswerFormatError("the answers CSV is empty; expected a header row")

@@ -148,7 +148,8 @@ def _ordered(spec: FormSpec, version: int) -> tuple[list[_Planned], list[int]]:
             pairs[k], pairs[item.twin] = item.twin, k
     order = constrained_order([p.emotion for p in test], pairs, version_rng(spec, version),
                               no_adjacent=spec.no_same_emotion_adjacent,
-                              min_distance=spec.repeat_min_distance)
+                              min_distance=spec.repeat_min_distance,
+                              after=practice[-1].emotion if practice else None)
     offset = len(practice)
     return practice + test, list(range(offset)) + [offset + k for k in order]
 

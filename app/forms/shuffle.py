@@ -65,14 +65,14 @@ def check_satisfiable(labels: Sequence[str], pairs: Mapping[int, int], no_adjace
 
 
 def _greedy(labels: Sequence[str], pairs: Mapping[int, int], no_adjacent: bool, min_distance: int,
-            rng: np.random.Generator) -> list[int] | None:
+            rng: np.random.Generator, after: str | None = None) -> list[int] | None:
     n = len(labels)
     remaining = list(range(n))
     counts = Counter(labels)
     placed_at: dict[int, int] = {}
     order: list[int] = []
     for position in range(n):
-        last = labels[order[-1]] if order else None
+        last = labels[order[-1]] if order else after
         allowed = {label for label in counts if counts[label] > 0}
         if no_adjacent:
             allowed = {label for label in allowed if label != last and _leaves_arrangeable(counts, n - position, label)}
@@ -94,15 +94,18 @@ def _greedy(labels: Sequence[str], pairs: Mapping[int, int], no_adjacent: bool, 
 
 def constrained_order(labels: Sequence[str], pairs: Mapping[int, int], rng: np.random.Generator, *,
                       no_adjacent: bool = True, min_distance: int = 2,
-                      max_restarts: int = 200) -> list[int]:
+                      max_restarts: int = 200, after: str | None = None) -> list[int]:
     """A random order (indices into `labels`) meeting the rules.
 
     `pairs` maps an item index to the index of its twin (both directions), the repeated item
-    and its original.
+    and its original. `after` is the label of the item shown just before (the last practice
+    item): the first item differs from it too, where the items allow it.
     """
     check_satisfiable(labels, pairs, no_adjacent, min_distance)
+    if after is not None and not _arrangeable(Counter(labels), len(labels), after):
+        after = None  # e.g. every test item shares the practice emotion: the boundary cannot be kept
     for _ in range(max_restarts):
-        order = _greedy(labels, pairs, no_adjacent, min_distance, rng)
+        order = _greedy(labels, pairs, no_adjacent, min_distance, rng, after)
         if order is not None:
             return order
     raise ConstraintError(

@@ -28,11 +28,12 @@ MAX_POPULATIONS = 16
 SIZE_RANGE = (32, 2048)  # the service renders 32..2048 px (app.render.svg SIZE_MIN, SIZE_MAX)
 # Part of the hashed payload: a change to how orders or seeds are derived from a spec must
 # change the set key, since the same spec would then give different forms.
-ALGORITHM = "facestim.forms/1"
+ALGORITHM = "facestim.forms/2"  # 2: the first test item also differs from the last practice item
 
 _POPULATION_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
 _RULESET_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.:-]{0,63}$")
-_BASE_URL_RE = re.compile(r"^[^\s?#]*[^\s?#/]$")
+# No commas or quotes either: the URL goes into CSV cells (PsychoPy, Gorilla), which may hold neither.
+_BASE_URL_RE = re.compile(r"^[^\s?#,\"]*[^\s?#/,\"]$")
 
 
 def _int_in(field: str, value: Any, low: int, high: int) -> int:

@@ -17,8 +17,10 @@ import zipfile
 from collections.abc import Iterable, Iterator
 
 FIXED_TIME = (1980, 1, 1, 0, 0, 0)
-# Already-compressed formats gain nothing from deflate; storing them saves the CPU.
-STORED_SUFFIXES = (".png", ".jpg", ".jpeg", ".gif", ".webp", ".zip", ".gz")
+# Already-compressed formats gain nothing from deflate, so they are deflated at level 0 (no
+# compression, almost no CPU) rather than stored: a stored member written to a stream needs its
+# sizes in a data descriptor, which streaming readers (Java's ZipInputStream) refuse.
+UNCOMPRESSED_SUFFIXES = (".png", ".jpg", ".jpeg", ".gif", ".webp", ".zip", ".gz")
 
 
 class ChunkBuffer(io.RawIOBase):
@@ -52,8 +54,7 @@ def member_info(name: str) -> zipfile.ZipInfo:
     info = zipfile.ZipInfo(name, date_time=FIXED_TIME)
     info.create_system = 3  # Unix, whatever the host, so the header bytes do not vary
     info.external_attr = 0o100644 << 16
-    stored = name.lower().endswith(STORED_SUFFIXES)
-    info.compress_type = zipfile.ZIP_STORED if stored else zipfile.ZIP_DEFLATED
+    info.compress_type = zipfile.ZIP_DEFLATED
     return info
 
 
@@ -63,7 +64,7 @@ def stream_members(members: Iterable[tuple[str, bytes]], compresslevel: int = 6)
     with zipfile.ZipFile(sink, mode="w") as archive:
         for name, data in members:
             info = member_info(name)
-            level = compresslevel if info.compress_type == zipfile.ZIP_DEFLATED else None
+            level = 0 if name.lower().endswith(UNCOMPRESSED_SUFFIXES) else compresslevel
             archive.writestr(info, data, compresslevel=level)
             chunk = sink.take()
             if chunk:
