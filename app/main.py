@@ -87,7 +87,8 @@ def _catalogue_handler(name: str) -> Handler:
 def _download(result: Body | Stream) -> Response:
     if isinstance(result, Stream):
         return StreamingResponse(result.chunks, media_type=result.media_type,
-                                 headers={"Content-Disposition": f'attachment; filename="{result.filename}"'})
+                                 headers={"Content-Disposition": f'attachment; filename="{result.filename}"',
+                                          "Cache-Control": NO_STORE})
     return Response(result.content, media_type=result.media_type, headers={"Cache-Control": NO_STORE})
 
 

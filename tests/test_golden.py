@@ -20,3 +20,30 @@ def test_svg_bytes_match_the_golden_file(case: dict) -> None:
     assert make_golden.render(case) == golden, (
         f"{case['name']}.svg changed; if the change is intended run scripts/make_golden.py --write "
         "and look at the faces before committing")
+
+
+ELEMENTS = {"svg", "rect", "g", "path", "circle", "defs", "clipPath"}
+ATTRIBUTES = {"xmlns", "width", "height", "viewBox", "x", "y", "fill", "stroke", "stroke-width", "stroke-linecap",
+              "stroke-linejoin", "d", "cx", "cy", "r", "id", "clip-path"}
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c["name"] for c in CASES])
+def test_real_faces_use_only_the_svg_we_mean(case: dict) -> None:
+    """Faces add clip paths for the eyes to the renderer's fixture vocabulary, and nothing else."""
+    import re
+    import xml.etree.ElementTree as ET
+
+    svg = make_golden.render(case)
+    root = ET.fromstring(svg)
+    ns = "{http://www.w3.org/2000/svg}"
+    ids = []
+    for element in root.iter():
+        tag = element.tag.removeprefix(ns)
+        assert tag in ELEMENTS, tag
+        assert set(element.attrib) <= ATTRIBUTES, element.attrib
+        if "id" in element.attrib:
+            assert tag == "clipPath" and re.fullmatch(r"k[0-9a-f]{12}", element.attrib["id"])
+            ids.append(element.attrib["id"])
+        if "clip-path" in element.attrib:
+            assert element.attrib["clip-path"] in {f"url(#{i})" for i in ids}
+    assert len(ids) == 2  # one clip outline per eye
