@@ -243,6 +243,8 @@ class FaceQuery:
     def query_string(self) -> str:
         """The canonical query, without format: identity always, drawing options when not default."""
         values, base = self.canonical(), defaults()
+        if self.emotion is not None and self.variant == prototype(self.ruleset, self.emotion):
+            values["variant"] = None  # the default, left out of the URL
         pairs = [(n, values[n]) for n in URL_ORDER if values[n] is not None
                  and (n not in OMITTED_WHEN_DEFAULT or n == "size" or values[n] != base[n])]
         return urlencode(pairs)
@@ -289,7 +291,14 @@ def parse_face(pairs: list[tuple[str, str]], suffix: str | None = None) -> FaceQ
     merged = {**defaults(), **({"format": suffix} if suffix else {}), **given}
     if merged["blend"] is not None:
         merged["emotion"] = None
+    elif merged["variant"] is None:
+        # Defaults filled in: the rule set's prototype is the variant drawn, so naming it is the same face.
+        merged["variant"] = prototype(merged["ruleset"], merged["emotion"])
     return FaceQuery(**merged)
+
+
+def prototype(ruleset_id: str, emotion: str) -> str:
+    return rulesets().rulesets[ruleset_id].prototypes[emotion]
 
 
 def face_from_query(raw: bytes | str, suffix: str | None = None) -> FaceQuery:

@@ -38,7 +38,7 @@ from app.grammar.expression import express
 from app.grammar.expression import transition_schedule as expression_schedule
 from app.grammar.identity import build_identity
 from app.manifest import dumps, face_manifest
-from app.params import FaceQuery, TransitionQuery, face_from_params, normalized
+from app.params import FaceQuery, TransitionQuery, face_from_params, normalized, prototype
 from app.problems import Issue, Problem
 from app.render.curves import build_scene
 from app.render.png import png_mode, render_png
@@ -142,7 +142,8 @@ class Service:
         frames = []
         schedule = transition_schedule(query.start, query.end, query.base.intensity, query.steps)
         for index, (emotion, intensity, phase) in enumerate(schedule):
-            frame = FaceQuery(**{**base, "emotion": emotion, "intensity": intensity})
+            frame = FaceQuery(**{**base, "emotion": emotion, "intensity": intensity,
+                                 "variant": prototype(base["ruleset"], emotion)})
             frames.append({"index": index, "emotion": emotion, "intensity": intensity, "phase": phase,
                            "params": frame.canonical(), "url": frame.url(), "key": frame.key})
         doc = {"format": TRANSITION_FORMAT, "key": key, "params": query.canonical(), "versions": versions(),

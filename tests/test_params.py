@@ -22,7 +22,7 @@ def problem(query: str, suffix: str | None = None) -> Problem:
 def test_defaults_are_filled_in() -> None:
     assert canon("") == {
         "emotion": "neutral", "intensity": 100, "seed": 0, "format": "svg", "size": 512, "aus": None,
-        "blend": None, "variant": None, "ruleset": "refined", "population": "naw-18-25", "asymmetry": 0,
+        "blend": None, "variant": "table-2.2", "ruleset": "refined", "population": "naw-18-25", "asymmetry": 0,
         "stroke": "#000000", "background": "#ffffff", "line_width": 1, "padding": 0.04, "crop": "head",
     }
 
@@ -165,3 +165,13 @@ def test_asymmetry_is_an_identity_parameter(text: str, value: float) -> None:
 @pytest.mark.parametrize("text", ["-0.1", "1.5", "x", "nan"])
 def test_asymmetry_out_of_range_is_a_problem(text: str) -> None:
     assert problem(f"asymmetry={text}").issues[0].parameter == "asymmetry"
+
+
+@pytest.mark.parametrize(("query", "variant"), [
+    ("emotion=fear", "refined"), ("emotion=fear&ruleset=paper", "table-2.2"), ("emotion=surprise", "table-2.2")])
+def test_the_default_variant_is_the_rule_sets_prototype(query: str, variant: str) -> None:
+    """Defaults filled in: naming the prototype is the same face, the same key and the same URL."""
+    default, named = face_from_query(query), face_from_query(f"{query}&variant={variant}")
+    assert default.variant == variant
+    assert default.key == named.key and default.url() == named.url()
+    assert "variant=" not in default.url()
