@@ -71,7 +71,8 @@ def populations_doc() -> dict[str, Any]:
     for p in cat.populations.values():
         profiles = []
         for pid in p.profiles:
-            norms = [{"measurement": n.measurement, "mean_mm": n.mean, "sd_mm": n.sd, "n": n.n, "method": n.method,
+            norms = [{"measurement": n.measurement, "mean_mm": n.mean, "sd_mm": n.sd, "unit": n.unit, "n": n.n,
+                      "method": n.method,
                       "kind": n.kind, "status": n.status, "source": n.source, "derivation": n.derivation}
                      for n in cat.profiles[pid].values()]
             profiles.append({"id": pid, "sex": "female" if pid.endswith("female") else "male", "norms": norms})

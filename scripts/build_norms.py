@@ -18,7 +18,7 @@ from pathlib import Path
 FARKAS = "North American White (Farkas)"
 DFN = "European-American (3DFN, Weinberg 2016)"
 PROFILES = {"F": "naw-18-25-female", "M": "naw-18-25-male"}
-COLUMNS = ["profile", "measurement", "mean_mm", "sd_mm", "n", "method", "kind", "status", "source", "derivation"]
+COLUMNS = ["profile", "measurement", "mean_mm", "sd_mm", "unit", "n", "method", "kind", "status", "source", "derivation"]
 
 
 def load(folder: Path) -> list[dict[str, str]]:
@@ -56,7 +56,7 @@ def measured(rows, key, sex, name, ethnicity=FARKAS, sd_from=None):
 
 
 def row(sex, name, mean, sd, n, method, kind, status, source, derivation):
-    return {"profile": PROFILES[sex], "measurement": name, "mean_mm": f"{mean:.2f}", "sd_mm": f"{sd:.2f}",
+    return {"profile": PROFILES[sex], "measurement": name, "mean_mm": f"{mean:.2f}", "sd_mm": f"{sd:.2f}", "unit": "mm",
             "n": n, "method": method, "kind": kind, "status": status, "source": source, "derivation": derivation}
 
 

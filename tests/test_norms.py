@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from app.grammar.norms import DATA_DIR, NormsError, load_catalogue
+from app.grammar.norms import DATA_DIR, NormsError, catalogue, load_catalogue
 
 PROFILES = ("naw-18-25-female", "naw-18-25-male")
 SHARED_NORMS = Path("/work/shared/anthropometry/norms_table.csv")
@@ -286,6 +286,7 @@ BROKEN = {
     "unknown measurement in norms": _set("norms.csv", (M, "al_al"), "measurement", "al_al_wide"),
     "norm without source": _set("norms.csv", (F, "ipd"), "source", ""),
     "unknown norm kind": _set("norms.csv", (F, "ipd"), "kind", "guessed"),
+    "unsupported unit": _set("norms.csv", (F, "ipd"), "unit", "cm"),
     "duplicate norm": _duplicate("norms.csv", (M, "tr_n"), "duplicate norm"),
     "duplicate measurement": _duplicate("measurements.csv", ("zy_zy",), "duplicate measurement"),
     "profile missing a sampled measurement": _delete("norms.csv", (F, "ipd"), F, "no norm for ipd"),
@@ -357,3 +358,10 @@ def test_all_problems_are_reported_together(data_copy: Path, breakages) -> None:
     message = _raises_norms_error(data_copy)
     for text in expected:
         assert text in message, f"{text!r} not in {message!r}"
+
+
+def test_every_norm_states_its_unit() -> None:
+    """Issue rows carry mean, SD, unit, source and status; every distance is in millimetres."""
+    for profile in catalogue().profiles.values():
+        for norm in profile.values():
+            assert norm.unit == "mm", norm

@@ -26,7 +26,9 @@ from app.grammar.formulas import FormulaError, Linear, parse
 DATA_DIR = Path(__file__).parent / "data"
 ROLES = ("sampled", "split", "split-remainder", "derived")
 MEASUREMENT_COLUMNS = ("name", "farkas", "role", "formula", "description", "source")
-NORM_COLUMNS = ("profile", "measurement", "mean_mm", "sd_mm", "n", "method", "kind", "status", "source", "derivation")
+NORM_COLUMNS = ("profile", "measurement", "mean_mm", "sd_mm", "unit", "n", "method", "kind", "status", "source",
+                "derivation")
+UNITS = ("mm",)  # every distance of the face model is in millimetres
 NORM_KINDS = ("measured", "measured-sd-derived", "derived", "inferred")
 
 
@@ -56,6 +58,7 @@ class Norm:
     status: str
     source: str
     derivation: str
+    unit: str = "mm"
 
     @property
     def bounds(self) -> tuple[float, float]:
@@ -180,6 +183,8 @@ def _load_norms(path: Path, ms: dict[str, Measurement], problems: list[str]) -> 
             problems.append(f"{where}: unknown kind {row['kind']!r}; expected one of: {', '.join(NORM_KINDS)}")
         if not row["source"].strip():
             problems.append(f"{where}: every norm must name its source")
+        if row["unit"].strip() not in UNITS:
+            problems.append(f"{where}: unit {row['unit']!r} is not supported; expected one of: {', '.join(UNITS)}")
         mean = _number(row["mean_mm"], "mean", where, problems)
         sd = _number(row["sd_mm"], "SD", where, problems)
         if mean is None or sd is None:
@@ -189,7 +194,8 @@ def _load_norms(path: Path, ms: dict[str, Measurement], problems: list[str]) -> 
             problems.append(f"{where}: duplicate norm")
             continue
         norms[name] = Norm(name, mean, sd, row["n"].strip(), row["method"].strip(), row["kind"].strip(),
-                           row["status"].strip(), row["source"].strip(), row["derivation"].strip())
+                           row["status"].strip(), row["source"].strip(), row["derivation"].strip(),
+                           row["unit"].strip())
     for profile, norms in profiles.items():
         needed = [m.name for m in ms.values() if m.role in ("sampled", "split") and m.name not in norms]
         if needed:
