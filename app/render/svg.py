@@ -205,16 +205,20 @@ def _single_open(microns: int) -> bytes:
     return b'<path stroke-width="%s" d="M' % _fixed(microns, 3).encode()
 
 
+@lru_cache(maxsize=64)
+def _clip_prefix(numbers: int) -> np.ndarray:
+    """Prefix bytes for a closed outline's numbers: "M" x "," y "C" x "," y " " x ...."""
+    prefix = np.full(numbers, ord(","), dtype=np.uint8)
+    prefix[0::2] = ord(" ")
+    prefix[0], prefix[2::6] = ord("M"), ord("C")
+    prefix.setflags(write=False)
+    return prefix
+
+
 def _clip_paths(outlines: list[np.ndarray]) -> list[tuple[bytes, bytes]]:
     """(id, <clipPath> element) for each closed outline given as Bezier segments, spelled in one pass."""
-    values, prefixes = [], []
-    for segments in outlines:
-        pts = np.concatenate([segments[:1, 0], segments[:, 1:].reshape(-1, 2)]).reshape(-1)
-        prefix = np.full(pts.size, ord(","), dtype=np.uint8)
-        prefix[0::2] = ord(" ")
-        prefix[0], prefix[2::6] = ord("M"), ord("C")
-        values.append(pts)
-        prefixes.append(prefix)
+    values = [np.concatenate([seg[:1, 0], seg[:, 1:].reshape(-1, 2)]).reshape(-1) for seg in outlines]
+    prefixes = [_clip_prefix(v.size) for v in values]
     out = []
     for body in _spell(np.concatenate(values), np.concatenate(prefixes)).split(b"M")[1:]:
         d = b"M" + body + b"Z"
