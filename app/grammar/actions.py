@@ -94,21 +94,9 @@ class RuleSet:
         levels = self.unit_intensities(vector) if levels is None else levels
         return ["+".join(map(str, u)) for u, v in zip(self.units, levels) if v > 0.0]
 
-    def shifts(self, neutral: np.ndarray, levels: np.ndarray, point: int, axis: int) -> np.ndarray:
-        """One coordinate's envelope displacement for each row of unit levels (k, units)."""
-        hit = np.flatnonzero((self._target == point) & (self._axis == axis) & ~self._slide)
-        span = np.abs(neutral[self._span_a[hit], self._span_axis[hit]] - neutral[self._span_b[hit], self._span_axis[hit]])
-        return levels[:, self._unit[hit]] @ (self._coef[hit] * span)
-
-    def largest_shift(self, neutral: np.ndarray, point: int, axis: int) -> float:
-        """The largest displacement any single rule unit at full intensity gives one coordinate."""
-        hit = (self._target == point) & (self._axis == axis) & ~self._slide
-        if not hit.any():
-            return 0.0
-        span = np.abs(neutral[self._span_a[hit], self._span_axis[hit]] - neutral[self._span_b[hit], self._span_axis[hit]])
-        per_unit = np.zeros(len(self.units))
-        np.add.at(per_unit, self._unit[hit], self._coef[hit] * span)
-        return float(per_unit.max())
+    def moved_points(self, vector: Mapping[int, float]) -> np.ndarray:
+        """Indices of the points some acting rule moves for this vector."""
+        return np.unique(self._target[self.unit_intensities(vector)[self._unit] > 0.0])
 
     def displacement(self, neutral: np.ndarray, vector: Mapping[int, float],
                      levels: np.ndarray | None = None) -> np.ndarray:

@@ -214,8 +214,3 @@ def merge_max(*vectors: Mapping[int, float]) -> dict[int, float]:
         for au, v in vector.items():
             out[au] = max(out.get(au, 0.0), v)
     return dict(sorted(out.items()))
-
-
-def to_facs(vector: Mapping[int, float]) -> str:
-    """Render a vector as "1:60+4:80" style text with intensities in percent."""
-    return "+".join(f"{au}:{round(v * 100, 2):g}" for au, v in sorted(vector.items()))

@@ -24,6 +24,7 @@ from app.grammar.andor import ParseGraph
 from app.grammar.emotions import ExpressionError, emotion_catalogue, merge_max, scale
 from app.grammar.face_model import Curve, face_model
 from app.grammar.identity import Identity
+from app.grammar.landmarks import point_index
 from app.grammar.seeding import Streams
 
 LINE_WIDTH_MM = 1.0  # the drawing's standard stroke; wrinkles reach it at full intensity (section 3.3.1)
@@ -54,7 +55,7 @@ class ExpressedFace:
     widths: dict[str, float] = field(default_factory=dict)  # curve -> stroke width (mm)
 
     def point(self, name: str) -> tuple[float, float]:
-        x, y = self.points[self.identity.names.index(name)]
+        x, y = self.points[point_index()[name]]
         return float(x), float(y)
 
     def curve(self, name: str) -> Curve:

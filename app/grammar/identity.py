@@ -22,7 +22,7 @@ from scipy.special import ndtr, ndtri
 
 from app.grammar.andor import ParseGraph
 from app.grammar.face_model import face_model
-from app.grammar.landmarks import landmark_model
+from app.grammar.landmarks import landmark_model, point_index
 from app.grammar.norms import DATA_DIR, Population, catalogue
 from app.grammar.sampling import MeasurementSampler
 from app.grammar.seeding import Streams, normalize_seed
@@ -49,7 +49,7 @@ class Identity:
         return "female" if self.profile.endswith("female") else "male"
 
     def point(self, name: str) -> tuple[float, float]:
-        x, y = self.neutral[self.names.index(name)]
+        x, y = self.neutral[point_index()[name]]
         return float(x), float(y)
 
     def landmarks(self) -> dict[str, tuple[float, float]]:

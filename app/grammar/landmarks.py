@@ -58,7 +58,7 @@ class LandmarkModel:
     b: np.ndarray  # (2P,)
 
     def index(self, name: str) -> int:
-        return self.names.index(name)
+        return point_index()[name]
 
     def positions(self, measurements: np.ndarray) -> np.ndarray:
         return (self.A @ measurements + self.b).reshape(-1, 2)
@@ -137,3 +137,9 @@ def load_landmarks(path: Path = DATA_DIR / "landmarks.csv") -> LandmarkModel:
 @lru_cache(maxsize=1)
 def landmark_model() -> LandmarkModel:
     return load_landmarks()
+
+
+@lru_cache(maxsize=1)
+def point_index() -> dict[str, int]:
+    """Landmark name -> row of the positions array (a dict lookup, not a tuple scan)."""
+    return {n: i for i, n in enumerate(landmark_model().names)}

@@ -10,7 +10,7 @@ from app.grammar.actions import rulesets
 from app.grammar.emotions import emotion_catalogue
 from app.grammar.expression import ExpressedFace
 from app.grammar.face_model import face_model
-from app.grammar.landmarks import landmark_model
+from app.grammar.landmarks import point_index
 from app.render.scene import Box, Circle, Scene, Stroke
 from app.render.splines import bezier_matrix, path_points, to_bezier
 
@@ -40,11 +40,15 @@ def _eye_outline_matrix() -> np.ndarray:
     return out
 
 
+@lru_cache(maxsize=2)
+def _eye_points(side: str) -> np.ndarray:
+    index = point_index()
+    return np.array([index[f"{p}{side}"] for p in ("en", "ps", "ex", "pi")], dtype=np.intp)
+
+
 def _eye_opening(face: ExpressedFace, side: str) -> np.ndarray:
     """The closed outline between the eye's upper and lower curves (en -> ex -> en)."""
-    names = face.identity.names
-    idx = [names.index(f"{p}{side}") for p in ("en", "ps", "ex", "pi")]
-    return np.einsum("skn,nd->skd", _eye_outline_matrix(), face.points[idx])
+    return np.einsum("skn,nd->skd", _eye_outline_matrix(), face.points[_eye_points(side)])
 
 
 def build_scene(face: ExpressedFace) -> Scene:
@@ -89,13 +93,8 @@ def _outline_moving_prototypes(ruleset_id: str) -> tuple[dict[int, float], ...]:
     """The rule set's prototype vectors (at full intensity) that move the head outline."""
     cat, rs = emotion_catalogue(), rulesets().rulesets[ruleset_id]
     contour = face_model().curves["contour"].index
-    probe = np.arange(2.0 * len(landmark_model().names)).reshape(-1, 2)  # any non-degenerate face
-    out = []
-    for e, v in rs.prototypes.items():
-        vector = cat.emotions[e].variants[v].vector
-        if np.any(rs.displacement(probe, vector)[contour] != 0.0):
-            out.append(vector)
-    return tuple(out)
+    vectors = (cat.emotions[e].variants[v].vector for e, v in rs.prototypes.items())
+    return tuple(v for v in vectors if np.intersect1d(rs.moved_points(v), contour).size)
 
 
 def _head_box(face: ExpressedFace) -> Box:
