@@ -33,7 +33,7 @@ Speed: a face has ~1,000 coordinates. They are spelled by NumPy in one pass
 (`app.render.numbers`), and what the strokes' markup depends on apart from their points (which
 rows are written in what order, the byte before each number, the width groups' tags) is
 planned once per stroke layout and widths (`app.render.stroke_markup`), so a face's strokes
-cost one sparse product, one gather and one spelling pass.
+cost one sparse product, their share of one spelling pass, a split and a join per width group.
 """
 
 from __future__ import annotations
@@ -51,7 +51,7 @@ from app.render.numbers import spell as _spell
 from app.render.options import RenderOptions
 from app.render.paths import path_points
 from app.render.scene import Scene, Stroke, Strokes
-from app.render.stroke_markup import PATH_START, ROLE_PREFIX, stroke_markup
+from app.render.stroke_markup import PATH_START, layout_plan, markup, width_groups
 
 __all__ = ["RenderOptions", "clip_data", "crop_box", "fixed", "fixed_mm", "path_data", "render_svg", "view_box",
            "view_box_text", "width_text"]
@@ -126,8 +126,8 @@ _LINES_OPEN = b'<g fill="none" stroke="%s" stroke-linecap="round" stroke-linejoi
 def render_svg(scene: Scene, options: RenderOptions = RenderOptions()) -> bytes:
     """The scene as an SVG document of options.size px square."""
     strokes = Strokes.pack(scene.strokes)
-    markup = stroke_markup(strokes.layout, strokes.widths, options.line_width)
-    points = markup.path_points(strokes.points)
+    plan, prefix = layout_plan(strokes.layout)
+    points = plan.matrix @ strokes.points if len(strokes) else np.zeros((0, 2))
     box = _crop_box(scene, options.crop, points)
     x, y, side = (fixed(v, 2).encode() for v in _view_box(box, options.padding))
     colour = options.stroke.encode()
@@ -138,9 +138,9 @@ def render_svg(scene: Scene, options: RenderOptions = RenderOptions()) -> bytes:
     clipped = [c for c in shown if c.filled and c.clip is not None]
     # Every number of the document in one spelling pass: strokes, clip outlines, circles.
     circle_values = np.array([v for c in shown for v in (*c.center, c.radius)], dtype=np.float64)
-    spelled = spell_runs([markup.numbers(points), *(_outline_numbers(c.clip) for c in clipped),
+    spelled = spell_runs([(points.reshape(-1), prefix), *(_outline_numbers(c.clip) for c in clipped),
                           (circle_values, np.full(circle_values.size, ord(" "), dtype=np.uint8))])
-    lines = markup.markup(spelled[0])
+    lines = markup(width_groups(strokes.layout, strokes.widths, options.line_width), spelled[0])
     ids = {id(c): _clip_path(text) for c, text in zip(clipped, spelled[1:-1], strict=True)}
     numbers = spelled[-1].split(b" ")[1:]
     filled, clips = [], {}
@@ -173,10 +173,9 @@ def render_svg(scene: Scene, options: RenderOptions = RenderOptions()) -> bytes:
 
 def path_data(strokes: Sequence[Stroke]) -> list[bytes]:
     """Each stroke's `d` attribute, as render_svg writes it."""
-    points, plan = path_points(strokes)
-    prefix = np.full((points.shape[0], 2), ord(","), dtype=np.uint8)
-    prefix[:, 0] = ROLE_PREFIX.take(plan.row_role)
-    return [b"M" + chunk for chunk in _spell(points.reshape(-1), prefix.reshape(-1)).split(PATH_START)[1:]]
+    points, _ = path_points(strokes)
+    _, prefix = layout_plan(Strokes.pack(strokes).layout)
+    return [b"M" + chunk for chunk in _spell(points.reshape(-1), prefix).split(PATH_START)[1:]]
 
 
 def width_text(width: float, line_width: float) -> bytes:
