@@ -30,7 +30,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -95,7 +95,11 @@ class RuleSet:
     def applied_units(self, vector: Mapping[int, float], levels: np.ndarray | None = None) -> list[str]:
         """The rule units that act for this vector, in FACS notation."""
         levels = self.unit_intensities(vector) if levels is None else levels
-        return ["+".join(map(str, u)) for u, v in zip(self.units, levels) if v > 0.0]
+        return [name for name, v in zip(self._unit_names, levels.tolist()) if v > 0.0]
+
+    @cached_property
+    def _unit_names(self) -> tuple[str, ...]:
+        return tuple("+".join(map(str, u)) for u in self.units)
 
     def moved_points(self, vector: Mapping[int, float]) -> np.ndarray:
         """Indices of the points some acting rule moves for this vector."""
@@ -107,12 +111,12 @@ class RuleSet:
         (k, P, 2); with `points` (indices) only those points move, at the cost of their rules alone.
         What depends on the rows alone is computed here, once: an expression reuses it for every
         face it moves, framing for every identity."""
-        rows = np.arange(len(self.rules)) if points is None else np.flatnonzero(np.isin(self._target, points))
+        rows = slice(None) if points is None else np.flatnonzero(np.isin(self._target, points))
         weight = self._weights(levels[:, self._unit[rows]], rows)  # (k, rules)
         # A rule that does not act adds 0 to its coordinate: bincount adds from 0, so leaving it
         # out changes no sum, and an expression's few acting rules are all that is computed.
         k_of, rule_of = np.nonzero(weight)
-        acting = rows[rule_of]
+        acting = rule_of if points is None else rows[rule_of]
         w = weight[k_of, rule_of]
         a = 2 * self._span_a[acting] + self._span_axis[acting]
         b = 2 * self._span_b[acting] + self._span_axis[acting]
@@ -126,7 +130,7 @@ class RuleSet:
 
         return displace
 
-    def _weights(self, level: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    def _weights(self, level: np.ndarray, rows: np.ndarray | slice) -> np.ndarray:
         """alpha (y flipped) times each rule's factor at its unit's level: envelope I, slide I - 1
         while I > 0, offset 1 while I > 0."""
         # A wrinkle that is absent has no position to slide from: slides act only while I > 0.
@@ -141,7 +145,7 @@ class RuleSet:
         span = np.abs(neutral[self._span_a, self._span_axis] - neutral[self._span_b, self._span_axis])
         # bincount adds each coordinate's movements in rule order from 0, as np.add.at does (the
         # same floating-point sums, so the same bytes), four times faster.
-        weights = self._weights(level, np.arange(len(self.rules))) * span
+        weights = self._weights(level, slice(None)) * span
         return np.bincount(self._flat, weights=weights, minlength=neutral.size).reshape(neutral.shape)
 
 

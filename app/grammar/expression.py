@@ -118,7 +118,19 @@ class _Plan:
     active: frozenset[int]
     applied: tuple[str, ...]
     displace: Callable[[np.ndarray], np.ndarray]  # neutral (P, 2) -> the rules' displacement (1, P, 2)
-    widths: dict[str, float]  # every curve of the model, at this vector
+    rules: RuleSet
+    # The widths of the curves a derivation draws, by the curve list it hands out (the same list
+    # object every time for a derivation that draws nothing at random), kept alive beside them.
+    _widths: dict[int, tuple[list[Curve], dict[str, float]]] = field(default_factory=dict, repr=False)
+
+    def widths(self, curves: list[Curve]) -> dict[str, float]:
+        """Each drawn curve's stroke width at this expression's vector."""
+        hit = self._widths.get(id(curves))
+        if hit is None or hit[0] is not curves:
+            hit = (curves, {c.name: _width(c, self.vector, self.rules) for c in curves})
+            if len(self._widths) < 16:
+                self._widths[id(curves)] = hit
+        return dict(hit[1])
 
 
 @lru_cache(maxsize=512)  # a plan is a few kB (its acting rules)
@@ -126,9 +138,8 @@ def _plan(spec: ExpressionSpec, variants: tuple[tuple[str, str], ...]) -> _Plan:
     rules = rulesets().rulesets[spec.ruleset]
     vector = _vector(spec, dict(variants))
     levels = rules.unit_intensities(vector)
-    widths = {c.name: _width(c, vector, rules) for c in face_model().curves.values()}
     return _Plan(spec.face_type, dict(variants), vector, frozenset(vector), tuple(rules.applied_units(vector, levels)),
-                 rules.displacer(levels[None]), widths)
+                 rules.displacer(levels[None]), rules)
 
 
 def express(identity: Identity, spec: ExpressionSpec | None = None) -> ExpressedFace:
@@ -142,7 +153,7 @@ def express(identity: Identity, spec: ExpressionSpec | None = None) -> Expressed
     neutral = identity.neutral
     # The relations hold the features the rules moved, then the wrinkles that follow them.
     points, acted = model.holding.hold(neutral, plan.displace(neutral)[0], curves, model.attachments.follow)
-    widths = {c.name: plan.widths[c.name] for c in curves}
+    widths = plan.widths(curves)
     return ExpressedFace(identity, spec, rules, plan.face_type, dict(plan.variants), dict(plan.vector),
                          list(plan.applied), points, pg, curves, widths, acted)
 
