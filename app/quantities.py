@@ -15,12 +15,13 @@ from app.errors import InputError
 
 def bounded(value: object, low: float, high: float, decimals: int, field: str, unit: str = "") -> float:
     """`value` as a float rounded to `decimals`, or an InputError naming `field` and the range."""
-    allowed = f"a number {low:g}..{high:g}{unit}"
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        allowed = f"a number {low:g}..{high:g}{unit}"
         raise InputError(f"{field} must be a number, not {value!r}; allowed: {allowed}", field=field, value=value,
                          allowed=allowed)
     number = float(value)
     if not (math.isfinite(number) and low <= number <= high):
+        allowed = f"a number {low:g}..{high:g}{unit}"
         raise InputError(f"{field} {value!r} is out of range; allowed: {allowed}", field=field, value=value,
                          allowed=allowed)
     return round(number, decimals) + 0.0  # + 0.0: never -0.0
@@ -28,11 +29,12 @@ def bounded(value: object, low: float, high: float, decimals: int, field: str, u
 
 def whole(value: object, low: int, high: int, field: str, unit: str = "") -> int:
     """`value` as an int in low..high, or an InputError naming `field` and the range."""
-    allowed = f"an integer {low}..{high}{unit}"
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        allowed = f"an integer {low}..{high}{unit}"
         raise InputError(f"{field} must be an integer, not {value!r}; allowed: {allowed}", field=field, value=value,
                          allowed=allowed)
     if not low <= int(value) <= high:
+        allowed = f"an integer {low}..{high}{unit}"
         raise InputError(f"{field} {value!r} is out of range; allowed: {allowed}", field=field, value=value,
                          allowed=allowed)
     return int(value)

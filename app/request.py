@@ -54,14 +54,16 @@ def _identity_canonical(spec: IdentitySpec) -> dict[str, Any]:
     return {"seed": spec.seed, "population": spec.population, "asymmetry": plain(spec.asymmetry)}
 
 
-_DEFAULTS = {**_drawing_canonical(RenderOptions()), **_identity_canonical(IdentitySpec())}
+# The default drawing options, made once: options are frozen, so every request can share them.
+DEFAULT_DRAWING = RenderOptions()
+_DEFAULTS = {**_drawing_canonical(DEFAULT_DRAWING), **_identity_canonical(IdentitySpec())}
 
 
 @dataclass(frozen=True)
 class FaceRequest:
     identity: IdentitySpec = field(default_factory=IdentitySpec)
     expression: ExpressionSpec = field(default_factory=ExpressionSpec)
-    drawing: RenderOptions = field(default_factory=RenderOptions)
+    drawing: RenderOptions = DEFAULT_DRAWING
     format: str = "svg"
 
     def __post_init__(self) -> None:
