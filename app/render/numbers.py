@@ -3,9 +3,9 @@
 "12.3", "-0.05", "7": no trailing zeros or bare point, never "-0". A face has ~1,000
 coordinates, and formatting them one by one in Python would cost more than the rest of the
 pipeline. They are rounded to integers and spelled by NumPy in one pass instead: a table
-lookup gives each number an 8-byte row of characters and a mask of the bytes to keep, and
-each number is preceded by a one-byte prefix the caller chooses (a separator, a path
-command, or a marker it later replaces with markup). `fixed` is the scalar twin, for the
+lookup gives each number an 8-byte row of characters with 0 bytes where nothing is written,
+one bytes.translate deletes them, and each number is preceded by a one-byte prefix the
+caller chooses (a separator, a path command, or a marker it later replaces with markup). `fixed` is the scalar twin, for the
 few numbers written one at a time. `spell_runs` spells several runs of numbers, each with its
 own prefixes, in the same single pass: a document's strokes, clip outlines and circles.
 """
@@ -15,34 +15,40 @@ from __future__ import annotations
 import numpy as np
 
 LIMIT_MM = 999.99  # coordinates are spelled with at most 3 integer digits
-# Between two runs: a 0 after a NUL prefix, spelled b"\x000" (no run's prefix is NUL).
-_CUT_VALUE, _CUT_PREFIX, _CUT = np.zeros(1), np.zeros(1, dtype=np.uint8), b"\x000"
+# Between two runs: a 0 after the prefix 0x03, spelled b"\x030" (no run's prefix is 0x03).
+_CUT_VALUE, _CUT_PREFIX, _CUT = np.zeros(1), np.full(1, 3, dtype=np.uint8), b"\x030"
 
 
-def _digit_tables() -> tuple[np.ndarray, np.ndarray]:
-    """For every q = 0..99999 (a magnitude in 0.01 mm): its 8-byte row and which bytes to keep.
+def _digit_table() -> np.ndarray:
+    """For every q = 0..99999 (a magnitude in 0.01 mm): its digits as an 8-byte row, packed into
+    one uint64 so that a single table lookup per number fills a whole row.
 
-    A row is [prefix, "-", "ddd.dd"] packed into one uint64, so that a single table lookup
-    per number fills a whole row (NumPy's per-digit integer division is slow, and so is
-    writing a lookup into a strided slice). The mask drops leading zeros (keeping the units
-    digit), and the point and decimals when they are zero; the caller writes the prefix
-    byte and whether to keep the sign.
+    A row is [prefix, sign, "ddd.dd"]: the prefix and sign bytes are 0, for the caller to fill
+    in, and so are the digits not written - leading zeros (the units digit stays), and the point
+    and decimals when they are zero - so that deleting every 0 byte leaves the number.
     """
     k = np.arange(10**5)
     digits = (k[:, None] // 10 ** np.arange(4, -1, -1)) % 10 + ord("0")
-    chars = np.empty((k.size, 8), dtype=np.uint8)
-    chars[:, 0], chars[:, 1] = ord(" "), ord("-")
+    chars = np.zeros((k.size, 8), dtype=np.uint8)
     chars[:, 2:] = np.insert(digits, 3, ord("."), axis=1)
     cents, tenths = k % 100 != 0, k % 10 != 0
     on = np.ones_like(cents)
-    keep = np.stack([on, on, k >= 10**4, k >= 10**3, on, cents, cents, tenths], axis=1).astype(np.uint8)
-    rows, masks = chars.view(np.uint64).ravel(), keep.view(np.uint64).ravel()
+    keep = np.stack([on, on, k >= 10**4, k >= 10**3, on, cents, cents, tenths], axis=1)
+    chars[~keep] = 0
+    rows = chars.view(np.uint64).ravel()
     rows.setflags(write=False)
-    masks.setflags(write=False)
-    return rows, masks
+    return rows
 
 
-_DIGITS, _DIGITS_KEEP = _digit_tables()
+def _byte(position: int, value: int) -> np.uint64:
+    """The uint64 whose bytes in memory are `value` at `position` and 0 elsewhere (either endianness)."""
+    row = np.zeros(8, dtype=np.uint8)
+    row[position] = value
+    return row.view(np.uint64)[0]
+
+
+_DIGITS = _digit_table()
+_PREFIX, _MINUS = _byte(0, 1), _byte(1, ord("-"))
 
 
 def fixed(q: int, decimals: int) -> str:
@@ -60,21 +66,19 @@ def fixed_mm(value: float) -> str:
 
 
 def spell(values: np.ndarray, prefix: np.ndarray) -> bytes:
-    """Each value in mm written to 0.01 mm shortest-form, after its one-byte prefix."""
+    """Each value in mm written to 0.01 mm shortest-form, after its one-byte prefix (never NUL)."""
     if values.size and not np.abs(values).max() <= LIMIT_MM:  # also catches NaN
         raise ValueError(f"stroke coordinates must be finite and within +-{LIMIT_MM:g} mm")
     q = np.rint(values * 100).astype(np.intp)
-    a = np.abs(q)
-    # One 8-byte row per number: prefix, sign, "ddd.dd"; a mask picks the bytes to write.
-    chars = _DIGITS.take(a).view(np.uint8).reshape(-1, 8)
-    chars[:, 0] = prefix
-    keep = _DIGITS_KEEP.take(a).view(bool).reshape(-1, 8)
-    keep[:, 1] = q < 0  # q is an integer, so never "-0"
-    return chars[keep].tobytes()
+    # One 8-byte row per number: prefix, sign, "ddd.dd", the bytes not written 0.
+    rows = _DIGITS.take(np.abs(q))
+    rows |= prefix.astype(np.uint64) * _PREFIX
+    rows |= (q < 0) * _MINUS  # q is an integer, so never "-0"
+    return rows.tobytes().translate(None, b"\0")
 
 
 def spell_runs(runs: list[tuple[np.ndarray, np.ndarray]]) -> list[bytes]:
-    """Each run of (values, prefixes) spelled as `spell` does, all in one pass (no prefix may be NUL)."""
+    """Each run of (values, prefixes) spelled as `spell` does, all in one pass (no prefix may be 0x03)."""
     values, prefixes = [], []
     for v, p in runs:
         values += (v, _CUT_VALUE)
