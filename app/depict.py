@@ -66,7 +66,7 @@ def _eye_points(side: str) -> np.ndarray:
 
 def _eye_opening(face: ExpressedFace, side: str) -> np.ndarray:
     """The closed outline between the eye's upper and lower curves (en -> ex -> en)."""
-    return np.einsum("skn,nd->skd", _eye_outline_matrix(), face.points[_eye_points(side)])
+    return np.einsum("skn,nd->skd", _eye_outline_matrix(), face.points.take(_eye_points(side), axis=0))
 
 
 @lru_cache(maxsize=1)
@@ -77,11 +77,12 @@ def _feature_points() -> np.ndarray:
 def depict(face: ExpressedFace, frame: Frame) -> Scene:
     drawing = _drawing(tuple(c.name for c in face.curves))
     widths = face.widths
-    strokes = Strokes(drawing.layout, face.points[drawing.index], tuple(widths[n] for n in drawing.layout.names))
+    strokes = Strokes(drawing.layout, face.points.take(drawing.index, axis=0),
+                      tuple(widths[n] for n in drawing.layout.names))
     radius = face.identity.measurements["pupil_radius"]
     circles = []
     for name, point, side in drawing.pupils:
         x, y = face.points[point].tolist()
         circles.append(Circle(name, (x, y), radius, True, widths[name], _eye_opening(face, side)))
-    face_box = frame.face.union(bounds(face.points[_feature_points()]))
+    face_box = frame.face.union(bounds(face.points.take(_feature_points(), axis=0)))
     return Scene(strokes, tuple(circles), frame.head, face_box)

@@ -61,13 +61,19 @@ class Attachments:
     mask: np.ndarray  # (k, 2)
 
     def follow(self, delta: np.ndarray) -> np.ndarray:
-        moves = (self.weight[:, None] * delta[self.anchor] * self.mask).reshape(-1)
-        return delta + np.bincount(self._flat, weights=moves, minlength=delta.size).reshape(delta.shape)
+        target, source, weight = self._moves
+        moves = weight * delta.reshape(-1).take(source)
+        return delta + np.bincount(target, weights=moves, minlength=delta.size).reshape(delta.shape)
 
     @cached_property
-    def _flat(self) -> np.ndarray:
-        """The coordinates the (k, 2) moves land on, 2 * point + axis, flattened in row order."""
-        return (2 * self.point[:, None] + np.arange(2)).reshape(-1)
+    def _moves(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(coordinate moved, coordinate followed, weight) for every (point, axis) the mask lets follow,
+        in row order: a masked axis only ever added 0, so leaving it out changes no sum."""
+        target = (2 * self.point[:, None] + np.arange(2)).reshape(-1)
+        source = (2 * self.anchor[:, None] + np.arange(2)).reshape(-1)
+        weight = np.repeat(self.weight, 2)
+        on = self.mask.reshape(-1) != 0
+        return target[on], source[on], weight[on]
 
 
 @dataclass
