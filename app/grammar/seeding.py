@@ -60,19 +60,23 @@ def stream_keys(names: list[str] | tuple[str, ...]) -> np.ndarray:
     return np.array([stream_key(n) for n in names], dtype=np.uint64)
 
 
-def _splitmix64(z: np.ndarray) -> np.ndarray:
+_SHIFTS = tuple(np.uint64(k) for k in (30, 27, 31, 11))
+
+
+def _splitmix64(z: np.ndarray, scratch: np.ndarray) -> np.ndarray:
     """SplitMix64's finalizer on a fresh uint64 array, in place (the array is returned).
 
     uint64 arithmetic wraps modulo 2^64 by itself, so no mask is needed, and NumPy does not
-    warn about overflow in array arithmetic (only in scalar arithmetic): a face's ~100 uniforms
-    cost a dozen ufunc calls, with no temporaries but the shifts.
+    warn about overflow in array arithmetic (only in scalar arithmetic); the shifts go to a
+    scratch array, so a face's ~100 uniforms cost a dozen ufunc calls and no allocation.
     """
+    s30, s27, s31, _ = _SHIFTS
     z += _GOLDEN
-    z ^= z >> np.uint64(30)
+    z ^= np.right_shift(z, s30, out=scratch)
     z *= _M1
-    z ^= z >> np.uint64(27)
+    z ^= np.right_shift(z, s27, out=scratch)
     z *= _M2
-    z ^= z >> np.uint64(31)
+    z ^= np.right_shift(z, s31, out=scratch)
     return z
 
 
@@ -84,9 +88,9 @@ def _splitmix64_int(z: int) -> int:
     return z ^ (z >> 31)
 
 
-def _to_unit(bits: np.ndarray) -> np.ndarray:
+def _to_unit(bits: np.ndarray, scratch: np.ndarray) -> np.ndarray:
     # 53 high bits -> [0, 1); +0.5 ulp keeps values strictly inside (0, 1) for inverse CDFs.
-    unit = (bits >> np.uint64(11)).astype(np.float64)
+    unit = np.right_shift(bits, _SHIFTS[3], out=scratch).astype(np.float64)
     unit += 0.5
     unit *= 1.0 / 9007199254740992.0
     return unit
@@ -105,16 +109,20 @@ class Streams:
 
     def uniforms_for_keys(self, keys: np.ndarray, index: int = 0) -> np.ndarray:
         """The `index`-th uniform in (0, 1) of each stream whose key is given (vectorized)."""
-        z = _splitmix64(keys ^ self._seed_mix)
+        z = keys ^ self._seed_mix
+        scratch = np.empty_like(z)
+        _splitmix64(z, scratch)
         if index:
             z += np.uint64((index * 0x9E3779B97F4A7C15) & 0xFFFFFFFFFFFFFFFF)
-        return _to_unit(_splitmix64(z))
+        return _to_unit(_splitmix64(z, scratch), scratch)
 
     def uniforms(self, name: str, count: int) -> np.ndarray:
         """The first `count` uniforms of one stream."""
-        z = _splitmix64(np.full(count, stream_key(name) ^ int(self._seed_mix), dtype=np.uint64))
+        z = np.full(count, stream_key(name) ^ int(self._seed_mix), dtype=np.uint64)
+        scratch = np.empty_like(z)
+        _splitmix64(z, scratch)
         z += np.arange(count, dtype=np.uint64) * _GOLDEN
-        return _to_unit(_splitmix64(z))
+        return _to_unit(_splitmix64(z, scratch), scratch)
 
     def uniform(self, name: str, index: int = 0) -> float:
         """One uniform in (0, 1) from the named stream (equal to `uniforms_for_keys`)."""
