@@ -102,6 +102,7 @@ class MeasurementSampler:
         norms = [self.norms[n] for n in self._independent]
         self._ind_u = np.array(idx, dtype=np.intp)
         self._ind_out = np.array([self.index[n] for n in self._independent], dtype=np.intp)
+        self._ind_out_list = self._ind_out.tolist()
         self._ind_mean = np.array([n.mean for n in norms])
         self._ind_sd = np.array([n.sd for n in norms])
         self._ind_cdf_lo = ndtr(-1.0)
@@ -144,12 +145,12 @@ class MeasurementSampler:
         return self.from_uniforms(np.full(len(self._drawn), 0.5))
 
     def from_uniforms(self, u: np.ndarray) -> np.ndarray:
-        values = np.zeros(len(self.names))
-        values[self._ind_out] = self._ind_mean + self._ind_sd * ndtri(
-            self._ind_cdf_lo + u[self._ind_u] * self._ind_cdf_span)
+        independent = self._ind_mean + self._ind_sd * ndtri(self._ind_cdf_lo + u.take(self._ind_u) * self._ind_cdf_span)
         # The relations and the derived values are a few dozen scalars: Python floats do the same
         # IEEE arithmetic as NumPy's scalars, without a NumPy call per element.
-        v, uu = values.tolist(), u.tolist()
+        v, uu = [0.0] * len(self.names), u.tolist()
+        for i, value in zip(self._ind_out_list, independent.tolist()):
+            v[i] = value
         for name, (a, b) in zip(self._split_roots, self._root_cdf):
             norm = self.norms[name]
             v[self.index[name]] = norm.mean + norm.sd * _STD.inv_cdf(a + uu[self._u_pos[name]] * (b - a))
