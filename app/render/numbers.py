@@ -77,10 +77,15 @@ def spell(values: np.ndarray, prefix: np.ndarray) -> bytes:
     return rows.tobytes().translate(None, b"\0")
 
 
-def spell_runs(runs: list[tuple[np.ndarray, np.ndarray]]) -> list[bytes]:
-    """Each run of (values, prefixes) spelled as `spell` does, all in one pass (no prefix may be 0x03)."""
-    values, prefixes = [], []
-    for v, p in runs:
-        values += (v, _CUT_VALUE)
-        prefixes += (p, _CUT_PREFIX)
-    return spell(np.concatenate(values), np.concatenate(prefixes)).split(_CUT)[:-1]
+def runs_prefix(prefixes: list[np.ndarray]) -> np.ndarray:
+    """The prefixes of several runs of numbers as `spell_runs` spells them, each run's end marked
+    (worth keeping: a document's runs have the same prefixes face after face)."""
+    out = np.concatenate([part for p in prefixes for part in (p, _CUT_PREFIX)])
+    out.setflags(write=False)
+    return out
+
+
+def spell_runs(values: list[np.ndarray], prefix: np.ndarray) -> list[bytes]:
+    """Each run of values spelled as `spell` does, all in one pass; `prefix` from `runs_prefix`
+    (no run's prefix may be 0x03)."""
+    return spell(np.concatenate([part for v in values for part in (v, _CUT_VALUE)]), prefix).split(_CUT)[:-1]

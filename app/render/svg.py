@@ -46,11 +46,11 @@ from functools import lru_cache
 import numpy as np
 
 from app.geometry.box import Box, bounds
-from app.render.numbers import fixed, fixed_mm, spell_runs
+from app.render.numbers import fixed, fixed_mm, runs_prefix, spell_runs
 from app.render.numbers import spell as _spell
 from app.render.options import RenderOptions
 from app.render.paths import path_points
-from app.render.scene import Scene, Stroke, Strokes
+from app.render.scene import Scene, Stroke, StrokeLayout, Strokes
 from app.render.stroke_markup import PATH_START, layout_plan, markup, width_groups
 
 __all__ = ["RenderOptions", "clip_data", "crop_box", "fixed", "fixed_mm", "path_data", "render_svg", "view_box",
@@ -110,6 +110,20 @@ def _outline_numbers(outline: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return values, _clip_prefix(values.size)
 
 
+@lru_cache(maxsize=256)
+def _numbers_plan(layout: StrokeLayout, outlines: tuple[int, ...], circles: int) -> tuple[np.ndarray, np.ndarray]:
+    """How a document's numbers are spelled in one pass, in three runs - the strokes' path points,
+    the clip outlines (segments per outline given), each circle's centre and radius: the prefix of
+    every number, and the rows of the outlines' stacked Bezier points that are written."""
+    rows = [4 * sum(outlines[:k]) + _outline_rows(n) for k, n in enumerate(outlines)]
+    clip_prefix = [_clip_prefix(2 * len(r)) for r in rows]
+    prefix = runs_prefix([layout_plan(layout)[1], np.concatenate([np.zeros(0, np.uint8), *clip_prefix]),
+                          np.full(3 * circles, ord(" "), dtype=np.uint8)])
+    clip_rows = np.concatenate([np.zeros(0, np.intp), *rows])
+    clip_rows.setflags(write=False)
+    return prefix, clip_rows
+
+
 def _clip_path(spelled: bytes) -> tuple[bytes, bytes]:
     """(id, <clipPath> element) of a spelled closed outline."""
     d = spelled + b"Z"
@@ -137,12 +151,14 @@ def render_svg(scene: Scene, options: RenderOptions = RenderOptions()) -> bytes:
     shown = [c for c in scene.circles if c.width * options.line_width > 0 and c.radius > 0]
     clipped = [c for c in shown if c.filled and c.clip is not None]
     # Every number of the document in one spelling pass: strokes, clip outlines, circles.
-    circle_values = np.array([v for c in shown for v in (*c.center, c.radius)], dtype=np.float64)
-    spelled = spell_runs([(points.reshape(-1), prefix), *(_outline_numbers(c.clip) for c in clipped),
-                          (circle_values, np.full(circle_values.size, ord(" "), dtype=np.uint8))])
-    lines = markup(width_groups(strokes.layout, strokes.widths, options.line_width), spelled[0])
-    ids = {id(c): _clip_path(text) for c, text in zip(clipped, spelled[1:-1], strict=True)}
-    numbers = spelled[-1].split(b" ")[1:]
+    prefix, clip_rows = _numbers_plan(strokes.layout, tuple(len(c.clip) for c in clipped), len(shown))
+    outlines = (np.concatenate([c.clip.reshape(-1, 2) for c in clipped]).take(clip_rows, axis=0).reshape(-1)
+                if clipped else np.zeros(0))
+    centres = np.array([v for c in shown for v in (*c.center, c.radius)], dtype=np.float64)
+    paths, clip_text, circle_text = spell_runs([points.reshape(-1), outlines, centres], prefix)
+    lines = markup(width_groups(strokes.layout, strokes.widths, options.line_width), paths)
+    ids = {id(c): _clip_path(b"M" + text) for c, text in zip(clipped, clip_text.split(b"M")[1:], strict=True)}
+    numbers = circle_text.split(b" ")[1:]
     filled, clips = [], {}
     for k, c in enumerate(shown):
         circle = _CIRCLE % tuple(numbers[3 * k:3 * k + 3])
