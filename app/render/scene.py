@@ -81,31 +81,45 @@ def stroke_layout(names: tuple[str, ...], kinds: tuple[str, ...], closed: tuple[
 
 
 class Strokes(Sequence[Stroke]):
-    """Strokes packed: a layout, every stroke's points in one (rows, 2) array, and their widths."""
+    """Strokes packed: a layout, every stroke's points in one (rows, 2) array, and their widths.
 
-    __slots__ = ("_items", "layout", "points", "widths")
+    Read as a sequence it gives `Stroke`s, made once, whose points are views of the packed
+    array; a stroke changed afterwards (its points or width replaced) is packed anew by `pack`.
+    """
+
+    __slots__ = ("_items", "_made", "layout", "points", "widths")
 
     def __init__(self, layout: StrokeLayout, points: np.ndarray, widths: tuple[float, ...]) -> None:
         self.layout = layout
         self.points = points
         self.widths = widths
         self._items: tuple[Stroke, ...] | None = None
+        self._made: tuple[tuple[str, np.ndarray, bool, float, str], ...] = ()
 
     @classmethod
     def pack(cls, strokes: Sequence[Stroke]) -> Strokes:
-        """Any sequence of strokes, packed (a packed one as it is)."""
-        if isinstance(strokes, Strokes):
+        """Any sequence of strokes, packed (a packed one as it is, unless a stroke read from it was changed)."""
+        if isinstance(strokes, Strokes) and strokes._unchanged():
             return strokes
+        strokes = tuple(strokes)
         layout = stroke_layout(tuple(s.name for s in strokes), tuple(s.kind for s in strokes),
                                tuple(bool(s.closed) for s in strokes), tuple(len(s.points) for s in strokes))
         points = np.concatenate([s.points for s in strokes], dtype=np.float64) if strokes else np.zeros((0, 2))
         return cls(layout, points, tuple(s.width for s in strokes))
 
+    def _unchanged(self) -> bool:
+        """Whether every Stroke handed out still holds what it was made with."""
+        if self._items is None:
+            return True
+        return all(s.name == n and s.points is p and s.closed == c and s.width == w and s.kind == k
+                   for s, (n, p, c, w, k) in zip(self._items, self._made))
+
     def _strokes(self) -> tuple[Stroke, ...]:
         if self._items is None:
             lay, starts = self.layout, self.layout.starts
-            self._items = tuple(Stroke(lay.names[k], self.points[starts[k]:starts[k + 1]], lay.closed[k],
-                                       self.widths[k], lay.kinds[k]) for k in range(len(lay.names)))
+            self._made = tuple((lay.names[k], self.points[starts[k]:starts[k + 1]], lay.closed[k], self.widths[k],
+                                lay.kinds[k]) for k in range(len(lay.names)))
+            self._items = tuple(Stroke(*made) for made in self._made)
         return self._items
 
     def __len__(self) -> int:
