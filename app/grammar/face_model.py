@@ -58,7 +58,7 @@ class Attachments:
     point: np.ndarray
     anchor: np.ndarray
     weight: np.ndarray
-    mask: np.ndarray  # (k, 2)
+    mask: np.ndarray  # (k, 2): 1 where the axis follows, 0 where it does not
 
     def follow(self, delta: np.ndarray) -> np.ndarray:
         target, source, weight = self._moves
