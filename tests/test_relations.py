@@ -11,7 +11,7 @@ import pytest
 from app.grammar.actions import load_spans
 from app.grammar.expression import ExpressionSpec, express
 from app.grammar.face_model import face_model
-from app.grammar.holding import _floor
+from app.grammar.holding import Holding, _floor
 from app.grammar.identity import build_identity
 from app.grammar.norms import DATA_DIR
 from app.grammar.relations import KINDS, RelationError, read_relations
@@ -91,6 +91,11 @@ BROKEN = [
     ("moves-both-kinds", "crow-lines-apart", {"moves": "both", "a": "ex"}, "either wrinkle points or feature"),
     ("follow-without-points", "lip-below-nose", {"moves": "follow"}, "moves=follow needs points in 'follow'"),
     ("bad-follow", "chin-below-lips", {"follow": "pg_l:most"}, "follow must list point:weight"),
+    ("two-lines", "eye-open", {"a": "ps en", "b": "pi ex"}, "only one of a and b may be a line"),
+    ("line-in-a-between", "chin-round", {"a": "go zy"}, "a line (several points in a or b) belongs to"),
+    ("line-without-span", "eye-open", {"a": "ps en", "moves": "b"}, "with a span in 'of'"),
+    ("line-moving-both", "eye-open", {"a": "ps en", "of": "eye_y"}, "that moves a, b or its followers"),
+    ("unknown-line-point", "eye-open", {"a": "ps pj", "moves": "b", "of": "eye_y"}, "unknown point(s) pj"),
 ]
 
 
@@ -225,3 +230,112 @@ def test_the_report_names_each_relation_that_acted_and_how_far_it_moved(seed, sp
     moved = moved_by_relations(face)
     assert moved.max() > 0
     assert moved.max() <= sum(face.relations_acted.values()) * 1.5 + 1e-9
+
+
+# --- a line at one end of an order relation ------------------------------------------------------
+
+def _holding(tmp_path, *rows: dict) -> Holding:
+    """A Holding of only these rows (relations.csv's columns; unnamed columns empty)."""
+    fields, _ = _rows()
+    path = tmp_path / "relations.csv"
+    _write(path, fields, [{**{f: "" for f in fields}, "note": "a test", **row} for row in rows])
+    curves = face_model().curves
+    return Holding(_read(path), {p for c in curves.values() for p in c.points})
+
+
+def _hold(holding: Holding, ident, moves: dict[str, tuple[float, float]]) -> tuple[np.ndarray, dict]:
+    delta = np.zeros_like(ident.neutral)
+    for name, d in moves.items():
+        delta[ident.names.index(name)] = d
+    return holding.hold(ident.neutral, delta, list(face_model().curves.values()), lambda d: d)
+
+
+def _line_at(points: np.ndarray, ident, line: list[str], u: float, axis: int) -> float:
+    """The line's coordinate on `axis` where the other coordinate is u (straight pieces)."""
+    pts = np.array([points[ident.names.index(n)] for n in line])
+    order = np.argsort(pts[:, 1 - axis])
+    return float(np.interp(u, pts[order, 1 - axis], pts[order, axis]))
+
+
+CORNER = {"relation": "corner-above-jaw", "kind": "order", "sides": "both", "a": "ch", "b": "go pg",
+          "moves": "a", "axis": "y", "gap": "0.1", "soft": "0.1", "of": "lip_y"}
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_a_point_is_kept_to_its_side_of_a_line_wherever_along_it_it_lies(tmp_path, seed: int):
+    """The corner dropped through the jaw's line (go to pg) comes back above it, read at its own x."""
+    ident = build_identity(seed)
+    holding = _holding(tmp_path, CORNER)
+    s = ident.point("li")[1] - ident.point("ls")[1]
+    for drop, out in ((2.2, 6.0), (2.6, 0.0), (3.0, -4.0)):
+        points, acted = _hold(holding, ident, {"ch_l": (out, drop * s), "ch_r": (-out, drop * s)})
+        for side in ("_l", "_r"):
+            x, y = points[ident.names.index("ch" + side)]
+            jaw = _line_at(points, ident, ["go" + side, "pg" + side], x, 1)
+            assert jaw - y > 0.1 * s  # above the line by its bound, never reaching it
+        assert acted["corner-above-jaw"] > 0
+    points, acted = _hold(holding, ident, {"ch_l": (0.0, 0.2 * s)})
+    k = ident.names.index("ch_l")
+    assert acted == {} and points[k, 1] == ident.neutral[k, 1] + 0.2 * s  # clear: left exactly as the rules put it
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_a_line_gives_way_where_it_is_read_its_two_points_by_their_shares(tmp_path, seed: int):
+    """The nasolabial line pushed into the nostril wing: the two line points either side of al's height
+    move outward, each in proportion to its share of the place read, and the line clears al there."""
+    ident = build_identity(seed)
+    holding = _holding(tmp_path, {"relation": "line-beside-wing", "kind": "order", "sides": "both", "a": "al",
+                                  "b": "pb1 pb2 pb3", "moves": "b", "axis": "x", "gap": "0.3", "soft": "0.1",
+                                  "of": "nose_x"})
+    s = ident.point("mf_l")[0]
+    pushed = {f"pb{k}_l": (-6.0, 0.0) for k in (1, 2, 3)}
+    points, acted = _hold(holding, ident, pushed)
+    al = ident.point("al_l")
+    line = ["pb1_l", "pb2_l", "pb3_l"]
+    assert _line_at(points, ident, line, al[1], 0) - al[0] > 0.3 * s
+    ys = [ident.point(n)[1] for n in line]
+    i = int(np.searchsorted(ys, al[1])) - 1
+    t = (al[1] - ys[i]) / (ys[i + 1] - ys[i])
+    moved = [points[ident.names.index(n), 0] - (ident.point(n)[0] - 6.0) for n in line]
+    assert moved[i] > 0 and moved[i + 1] > 0 and moved[i] * t == pytest.approx(moved[i + 1] * (1 - t))
+    assert [m for k, m in enumerate(moved) if k not in (i, i + 1)] == [0.0]
+    assert acted["line-beside-wing"] == pytest.approx(max(moved))  # the largest movement it made
+    # The right side mirrors: outward is toward negative x.
+    mirrored, _ = _hold(holding, ident, {f"pb{k}_r": (6.0, 0.0) for k in (1, 2, 3)})
+    al_r = ident.point("al_r")
+    assert al_r[0] - _line_at(mirrored, ident, ["pb1_r", "pb2_r", "pb3_r"], al_r[1], 0) > 0.3 * s
+
+
+def test_beyond_its_ends_a_line_reads_its_end_point_exactly(tmp_path):
+    """Read beyond the line's end, the relation is the relation with that end point, to the bit."""
+    ident = build_identity(7)
+    row = {"relation": "side-below-root", "kind": "order", "sides": "centre", "b": "pn1_l", "moves": "b",
+           "axis": "y", "gap": "0.07", "soft": "0.05", "of": "root_y", "follow": "pn2_l:1 pn3_l:1"}
+    with_line = _holding(tmp_path, {**row, "a": "psn3_b psn2_b psn1_b"})
+    with_end = _holding(tmp_path, {**row, "a": "psn1_b"})
+    root = ident.point("psn1_b")
+    for dx in (0.5, 3.0):
+        start = ident.point("pn1_l")
+        moves = {p: (root[0] + dx - start[0], root[1] - start[1]) for p in ("pn1_l", "pn2_l", "pn3_l")}
+        a, acted_a = _hold(with_line, ident, moves)
+        b, acted_b = _hold(with_end, ident, moves)
+        np.testing.assert_array_equal(a, b)
+        assert acted_a == acted_b and acted_a["side-below-root"] > 0
+
+
+def test_a_point_sliding_along_a_line_is_held_continuously_across_its_vertices(tmp_path):
+    """The root line bends at its middle point: a point held below it, slid across, never jumps."""
+    ident = build_identity(1)
+    holding = _holding(tmp_path, {"relation": "below-root", "kind": "order", "sides": "centre",
+                                  "a": "psn3_b psn2_b psn1_b", "b": "pn1_l", "moves": "b", "axis": "y",
+                                  "gap": "0.1", "soft": "0.1", "of": "root_y"})
+    start, top = ident.point("pn1_l"), ident.point("psn1_b")
+    xs = np.linspace(-1.5 * top[0], 1.5 * top[0], 601)
+    ys = []
+    for x in xs:
+        points, _ = _hold(holding, ident, {"pn1_l": (x - start[0], top[1] - start[1])})
+        ys.append(points[ident.names.index("pn1_l"), 1])
+        below = _line_at(points, ident, ["psn3_b", "psn2_b", "psn1_b"], x, 1)
+        assert ys[-1] - below > 0.1 * (ident.point("se")[1] - ident.point("n")[1])
+    steps = np.abs(np.diff(ys))
+    assert steps.max() < 4 * np.median(steps) + 1e-6  # the line's slope changes at a vertex; nothing jumps

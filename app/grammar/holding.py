@@ -4,7 +4,8 @@
 relation that acted, the largest movement it made in mm (ExpressedFace.relations_acted).
 
 A relation's bound is gap * S, S the neutral distance of the span named in `of` (spans.csv), or of the row's own two
-points. Every resolution is smooth: a value already clear of its bound by the soft band
+points. An order relation may have a line at one end (relations.py): it is read where the other point lies across
+the axis, and when it gives way its two points there share the move. Every resolution is smooth: a value already clear of its bound by the soft band
 (soft * S) is left exactly as it is, and inside the band it is compressed by an exponential
 that meets the identity with the same slope, so as intensity rises a point slows down and
 never reaches the bound - no jump, no kink.
@@ -68,10 +69,20 @@ class Holding:
             else:
                 span_a.append(2 * index[r.a] + ax)
                 span_b.append(2 * index[r.b or r.a] + ax)
+            follow = tuple((slot(p, ax), w) for p, w in r.follow)
+            if r.line_end:
+                # (line, the point's slot on the axis and across it, the line's slots on the axis and
+                # across it, which end the line is, what moves, ...)
+                point = r.b if r.line_end == "a" else r.a
+                on_axis = tuple(slot(p, ax) for p in r.line)
+                across = tuple(slot(p, 1 - ax) for p in r.line)
+                ops.append(("line", slot(point, ax), slot(point, 1 - ax), on_axis, across, r.line_end, r.moves,
+                            r.sign, r.gap, r.soft, follow, r.name, len(ops)))
+                continue
             moves = (r.of is not None) if r.kind == "between" else r.moves  # between: is the margin in mm?
             ops.append((r.kind, slot(r.a, ax), slot(r.b, ax) if r.b else -1,
                         slot(r.moves, ax) if r.kind == "between" else -1, moves, r.sign, r.gap, r.soft,
-                        tuple((slot(p, ax), w) for p, w in r.follow), r.name, len(ops)))
+                        follow, r.name, len(ops)))
         self.ops = tuple(ops)
         # The dependents of each slot among the slots: where a moved anchor takes an attached point.
         deps: dict[int, list[tuple[int, float]]] = {}
@@ -154,15 +165,9 @@ class Holding:
     def set_outline(self, outline: set[str]) -> None:
         """Name the head outline's points, so hold_outline runs the relations that move them."""
         moving = [k for k, r in enumerate(self.relations) if not r.wrinkle and
-                  (self._moved(r) | {p for p, _ in r.follow}) & outline]
+                  ({*r.moved(), *(p for p, _ in r.follow)}) & outline]
         self._outline_ops = tuple(self.ops[k] for k in moving)
         self.outline_reads = frozenset(p for k in moving for p in self.relations[k].points()) | outline
-
-    @staticmethod
-    def _moved(r: Relation) -> set[str]:
-        if r.kind == "between":
-            return {r.moves}
-        return {"a": {r.a}, "b": {r.b}, "both": {r.a, r.b}, "follow": set()}[r.moves]
 
     def hold_outline(self, neutral: np.ndarray, delta: np.ndarray) -> dict[str, float]:
         """Only the relations that move the head outline (the chin's), on neutral + delta (delta takes
@@ -219,6 +224,11 @@ class Holding:
 
         for op in ops:
             kind, ia, ib = op[0], op[1], op[2]
+            if kind == "line":
+                c = self._line(op, vals, scale, clear, shift)
+                if c > acted.get(op[11], 0.0):
+                    acted[op[11]] = c
+                continue
             if kind == "order":
                 sign = op[5]
                 d = (vals[ib] - vals[ia]) * sign
@@ -270,3 +280,41 @@ class Holding:
             if c > acted.get(name, 0.0):
                 acted[name] = c
         return moved
+
+    @staticmethod
+    def _line(op: tuple, vals: list[float], scale: list[float], clear: list[float],
+              shift: Callable[[int, float], None]) -> float:
+        """An order relation with a line at one end: the line's value where the point lies across the
+        axis, on the piece between the two line points either side of it (the nearer end beyond the
+        line); returns the largest movement it made (0 when clear)."""
+        _, ip, iu, line_v, line_u, end, moves, sign, gap, soft, follow, name, k = op
+        u = vals[iu]
+        n = len(line_u)
+        i, t = (0, 0.0) if abs(u - vals[line_u[0]]) <= abs(u - vals[line_u[-1]]) else (n - 2, 1.0)
+        for j in range(n - 1):
+            u0, u1 = vals[line_u[j]], vals[line_u[j + 1]]
+            if min(u0, u1) <= u <= max(u0, u1) and u0 != u1:
+                i, t = j, (u - u0) / (u1 - u0)
+                break
+        # (1 - t) * v0 + t * v1, not v0 + t * (v1 - v0): at a line's end it reads that point exactly.
+        at = (1.0 - t) * vals[line_v[i]] + t * vals[line_v[i + 1]]
+        d = (vals[ip] - at) * sign if end == "a" else (at - vals[ip]) * sign
+        if d >= clear[k]:
+            return 0.0
+        s = scale[k]
+        c = _floor(d, gap * s, soft * s) - d
+        # The moving end's step along the axis (the point, or the line there; "follow" as b would).
+        step = -c * sign if moves == "a" else c * sign
+        if moves == end:
+            # The line's two points share the move by their weights, least-squares: the line moves by
+            # exactly `step` at the place read.
+            norm = (1.0 - t) ** 2 + t ** 2
+            for j, w in ((i, 1.0 - t), (i + 1, t)):
+                if w:
+                    shift(line_v[j], step * w / norm)
+            c *= max(t, 1.0 - t) / norm
+        elif moves != "follow":
+            shift(ip, step)
+        for j, w in follow:
+            shift(j, w * step)
+        return c

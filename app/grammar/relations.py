@@ -19,6 +19,14 @@ Kinds, along an axis (y down; x outward for a bilateral row, so the right side m
 S is the neutral distance of the span named in `of` (spans.csv), or of the row's own two
 points; `soft` (a fraction of S) is the band in which the bound engages. This module reads
 and checks the file (every problem with its row); `holding` resolves the relations on a face.
+
+An order relation's a or b may be a line: several points, space-separated, in their order
+along it (a drawn curve's points, or the two ends of a stretch of the head outline). The
+line's coordinate is read where the other point lies across the axis, on the straight piece
+between the two line points on either side of it (beyond the line's ends, at the nearer end),
+so a point is kept to one side of a line wherever along it the point lies. When the line gives
+way, those two points move, each in proportion to its share of the place read, so the line
+moves there by exactly what the bound asks; its S must come from a span (`of`).
 """
 
 from __future__ import annotations
@@ -59,11 +67,20 @@ class Relation:
     wrinkle: bool  # moves wrinkle points: acts after the attachments
     where: str
     note: str
+    line: tuple[str, ...] = ()  # order only: the points of the line that stands for a or b
+    line_end: str = ""  # "a" or "b" when that end is a line (its name is then ""), else ""
 
     def points(self) -> tuple[str, ...]:
         """The expressed points the relation reads: it acts when all of them are drawn."""
-        names = [self.a, self.b, self.moves if self.kind == "between" else ""]
+        names = [self.a, self.b, self.moves if self.kind == "between" else "", *self.line]
         return tuple(dict.fromkeys(n for n in names if n))
+
+    def moved(self) -> tuple[str, ...]:
+        """The points the relation itself moves (its followers aside)."""
+        if self.kind == "between":
+            return (self.moves,)
+        ends = {"a": (self.a,), "b": (self.b,), "both": (self.a, self.b), "follow": ()}[self.moves]
+        return self.line if self.moves == self.line_end else ends
 
     def nodes(self) -> tuple[str, ...]:
         """Its nodes in the grammar: the points it reads, and the span it is measured by (neutral)."""
@@ -132,14 +149,23 @@ def _expand(row: Mapping[str, str], where: str, points: set[str], spans: Mapping
     if kind == "between" and not (0.0 <= gap + soft < 0.5 or row["of"].strip() and 0.0 <= soft < 0.5):
         problems.append(f"{where}: a between relation's gap + soft (or soft, with a span) "
                         "must stay below half")
+    line_end = "a" if len(a.split()) > 1 else "b" if len(b.split()) > 1 else ""
+    if len(a.split()) > 1 and len(b.split()) > 1:
+        problems.append(f"{where}: only one of a and b may be a line")
+    elif line_end and (kind != "order" or moves == "both" or not row["of"].strip()):
+        problems.append(f"{where}: a line (several points in a or b) belongs to an order relation "
+                        "that moves a, b or its followers, with a span in 'of'")
     if len(problems) > found:
         return []
     follow_items = [item.partition(":") for item in row["follow"].split()]
     out = []
     for sfx in ("_l", "_r") if sides == "both" else ("",):
-        sa, sb = _side(a, sfx, points), _side(b, sfx, points) if b else ""
+        line = tuple(_side(p, sfx, points) for p in (a if line_end == "a" else b).split()) if line_end else ()
+        sa = _side(a, sfx, points) if line_end != "a" else ""
+        sb = _side(b, sfx, points) if b and line_end != "b" else ""
         sm = _side(moves, sfx, points) if kind == "between" else moves
-        named = [p for p in (sa, sb, sm if kind == "between" else "") if p]
+        named = [p for p in (sa, *(line if line_end == "a" else ()), sb, *(line if line_end == "b" else ()),
+                             sm if kind == "between" else "") if p]
         unknown = [p for p in named if p not in points]
         of = None
         if row["of"].strip():
@@ -160,6 +186,8 @@ def _expand(row: Mapping[str, str], where: str, points: set[str], spans: Mapping
             problems.append(f"{where}: unknown point(s) {', '.join(unknown)}")
             continue
         moved = [sm] if kind == "between" else {"a": [sa], "b": [sb], "both": [sa, sb], "follow": []}[moves]
+        if line_end and moves == line_end:
+            moved = list(line)
         moved += [p for p, _ in follow]
         wrinkle = any(p in wrinkle_points for p in moved)
         if wrinkle and not all(p in wrinkle_points for p in moved):
@@ -172,5 +200,5 @@ def _expand(row: Mapping[str, str], where: str, points: set[str], spans: Mapping
         grammar_name = f"holds:{name}:{axis}:{':'.join(named)}:{moves if kind != 'between' else 'p'}"
         out.append(Relation(name, grammar_name,
                             kind, sa, sb, sm, "xy".index(axis), sign, gap, soft, of, tuple(follow), wrinkle,
-                            where, row["note"].strip()))
+                            where, row["note"].strip(), line, line_end))
     return out
