@@ -186,7 +186,7 @@ TABLES = {
 TABLES["addition"] = _both(*(f"pw{i}" for i in range(1, 7)))
 # Section 3.2's brow points, and the upper lip's shoulders (with their helper on the inner line), are
 # tested against a spline below.
-SUBDIVISION = _both("pas1", "pas2", "lsq", "stq")
+SUBDIVISION = _both("pas1", "pas2", "lsq", "stq", "alw")
 
 
 @pytest.fixture(scope="module", params=PROFILES)
@@ -321,6 +321,47 @@ def test_lip_shoulders_lie_on_the_lips_natural_spline(profile: str, seed, point:
     spline = CubicSpline([0.0, 1.0, 2.0], knots, bc_type="natural")
     assert ident.point(f"{point}_l") == pytest.approx(tuple(spline(1.5)), abs=TOL)
     assert ident.point(f"{point}_r") == pytest.approx(tuple(spline(0.5)), abs=TOL)
+
+
+@pytest.mark.parametrize("profile", PROFILES)
+@pytest.mark.parametrize("seed", [None, 0, 7, "alice"])
+@pytest.mark.parametrize("side", ["l", "r"])
+def test_the_nose_swell_helper_lies_on_the_nose_line_at_its_widest(profile: str, seed, side: str) -> None:
+    """alw is where the natural spline through mf, al, ac, sn passes at parameter 1.375, outside al
+    and about where the drawn nose line is widest."""
+    ident = central_identity(profile) if seed is None else build_identity(seed, profile)
+    knots = np.array([ident.point(n) for n in (f"mf_{side}", f"al_{side}", f"ac_{side}", "sn")])
+    spline = CubicSpline([0.0, 1.0, 2.0, 3.0], knots, bc_type="natural")
+    assert ident.point(f"alw_{side}") == pytest.approx(tuple(spline(1.375)), abs=TOL)
+    widest = np.abs(spline(np.linspace(1.0, 2.0, 201))[:, 0]).max()
+    assert abs(ident.point(f"al_{side}")[0]) < abs(ident.point(f"alw_{side}")[0]) <= widest
+    assert widest - abs(ident.point(f"alw_{side}")[0]) < 0.02
+
+
+@pytest.mark.parametrize("profile", PROFILES)
+@pytest.mark.parametrize("asymmetry", [0.5, 1.0])
+def test_the_nose_swell_helper_moves_with_its_nostril(profile: str, asymmetry: float) -> None:
+    """asymmetry moves each nostril's points together (sn stays): the helper stays within a few
+    hundredths of a mm of the spline (its weights on mf, al, ac add up to 1.06, not 1)."""
+    ident = build_identity(3, profile, asymmetry)
+    for side in ("l", "r"):
+        knots = np.array([ident.point(n) for n in (f"mf_{side}", f"al_{side}", f"ac_{side}", "sn")])
+        spline = CubicSpline([0.0, 1.0, 2.0, 3.0], knots, bc_type="natural")
+        assert np.abs(np.array(ident.point(f"alw_{side}")) - spline(1.375)).max() < 0.08
+
+
+@pytest.mark.parametrize(("aus", "ruleset"), [({9: 1.0}, "paper"), ({9: 1.0, 10: 1.0}, "refined"),
+                                             ({12: 1.0, 26: 1.0}, "refined")])
+def test_the_nose_swell_helper_follows_the_expressed_nose(aus: dict, ruleset: str) -> None:
+    """The rules move the nostril wings (AU9) and the face around them: the helper follows the nose's
+    points with the spline's weights (attachments.csv), so it stays on the drawn nose line."""
+    from app.grammar.expression import ExpressionSpec, express
+
+    face = express(build_identity(11, "kenyan-18-30", 0.5), ExpressionSpec(aus=aus, ruleset=ruleset))
+    for side in ("l", "r"):
+        knots = np.array([face.point(n) for n in (f"mf_{side}", f"al_{side}", f"ac_{side}", "sn")])
+        spline = CubicSpline([0.0, 1.0, 2.0, 3.0], knots, bc_type="natural")
+        assert np.abs(np.array(face.point(f"alw_{side}")) - spline(1.375)).max() < 0.08
 
 
 @pytest.mark.parametrize("profile", PROFILES)

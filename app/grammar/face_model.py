@@ -32,8 +32,9 @@ from app.grammar.relations import Relation, read_relations
 from app.grammar.seeding import Streams
 
 CURVE_KINDS = ("feature", "wrinkle", "contour", "pupil")
-# Points no curve draws: Table 3.13's, and the helpers relations read (the inner lip's shoulders).
-AUXILIARY_POINTS = ("n", "se", "tr", "ft_l", "ft_r", "t_l", "t_r", "stq_l", "stq_r")
+# Points no curve draws: Table 3.13's, and the helpers relations read (the inner lip's shoulders,
+# the swell of the nose line beside the nostril wing).
+AUXILIARY_POINTS = ("n", "se", "tr", "ft_l", "ft_r", "t_l", "t_r", "stq_l", "stq_r", "alw_l", "alw_r")
 
 
 class FaceModelError(DataError):
