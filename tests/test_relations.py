@@ -306,21 +306,26 @@ def test_a_line_gives_way_where_it_is_read_its_two_points_by_their_shares(tmp_pa
     assert al_r[0] - _line_at(mirrored, ident, ["pb1_r", "pb2_r", "pb3_r"], al_r[1], 0) > 0.3 * s
 
 
-def test_beyond_its_ends_a_line_reads_its_end_point_exactly(tmp_path):
-    """Read beyond the line's end, the relation is the relation with that end point, to the bit."""
+def test_at_its_end_a_line_reads_that_point_exactly_and_beyond_it_lets_go(tmp_path):
+    """A side line's top right below the root line's end: the line relation is the relation with that end
+    point, to the bit. Moved outward past the end, the line recedes at 45 degrees: it lets go gradually."""
     ident = build_identity(7)
     row = {"relation": "side-below-root", "kind": "order", "sides": "centre", "b": "pn1_l", "moves": "b",
            "axis": "y", "gap": "0.07", "soft": "0.05", "of": "root_y", "follow": "pn2_l:1 pn3_l:1"}
     with_line = _holding(tmp_path, {**row, "a": "psn3_b psn2_b psn1_b"})
     with_end = _holding(tmp_path, {**row, "a": "psn1_b"})
-    root = ident.point("psn1_b")
-    for dx in (0.5, 3.0):
-        start = ident.point("pn1_l")
-        moves = {p: (root[0] + dx - start[0], root[1] - start[1]) for p in ("pn1_l", "pn2_l", "pn3_l")}
-        a, acted_a = _hold(with_line, ident, moves)
-        b, acted_b = _hold(with_end, ident, moves)
-        np.testing.assert_array_equal(a, b)
-        assert acted_a == acted_b and acted_a["side-below-root"] > 0
+    root, start = ident.point("psn1_b"), ident.point("pn1_l")
+
+    def at(dx: float, holding: Holding) -> tuple[np.ndarray, dict]:
+        return _hold(holding, ident, {p: (root[0] + dx - start[0], root[1] - start[1]) for p in ("pn1_l", "pn2_l", "pn3_l")})
+
+    a, acted_a = at(0.0, with_line)
+    b, acted_b = at(0.0, with_end)
+    np.testing.assert_array_equal(a, b)
+    assert acted_a == acted_b and acted_a["side-below-root"] > 0
+    pushed = [at(dx, with_line)[1].get("side-below-root", 0.0) for dx in np.linspace(0.0, 3.0, 61)]
+    assert pushed[0] > 0 and pushed[-1] == 0.0 and (np.diff(pushed) <= 1e-12).all()
+    assert np.abs(np.diff(pushed)).max() < 0.1  # gradually
 
 
 def test_a_point_sliding_along_a_line_is_held_continuously_across_its_vertices(tmp_path):
@@ -335,7 +340,8 @@ def test_a_point_sliding_along_a_line_is_held_continuously_across_its_vertices(t
     for x in xs:
         points, _ = _hold(holding, ident, {"pn1_l": (x - start[0], top[1] - start[1])})
         ys.append(points[ident.names.index("pn1_l"), 1])
-        below = _line_at(points, ident, ["psn3_b", "psn2_b", "psn1_b"], x, 1)
-        assert ys[-1] - below > 0.1 * (ident.point("se")[1] - ident.point("n")[1])
+        if abs(x) <= top[0]:  # along the line (beyond it, it lets go)
+            below = _line_at(points, ident, ["psn3_b", "psn2_b", "psn1_b"], x, 1)
+            assert ys[-1] - below > 0.1 * (ident.point("se")[1] - ident.point("n")[1])
     steps = np.abs(np.diff(ys))
     assert steps.max() < 4 * np.median(steps) + 1e-6  # the line's slope changes at a vertex; nothing jumps

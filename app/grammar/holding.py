@@ -285,20 +285,25 @@ class Holding:
     def _line(op: tuple, vals: list[float], scale: list[float], clear: list[float],
               shift: Callable[[int, float], None]) -> float:
         """An order relation with a line at one end: the line's value where the point lies across the
-        axis, on the piece between the two line points either side of it (the nearer end beyond the
-        line); returns the largest movement it made (0 when clear)."""
+        axis, on the piece between the two line points either side of it; beyond the line, at its point
+        nearest across, receding at 45 degrees (the relation lets go as the point leaves the line behind,
+        without a jump). Returns the largest movement it made (0 when clear)."""
         _, ip, iu, line_v, line_u, end, moves, sign, gap, soft, follow, name, k = op
         u = vals[iu]
         n = len(line_u)
-        i, t = (0, 0.0) if abs(u - vals[line_u[0]]) <= abs(u - vals[line_u[-1]]) else (n - 2, 1.0)
+        i, t, beyond = -1, 0.0, 0.0
         for j in range(n - 1):
             u0, u1 = vals[line_u[j]], vals[line_u[j + 1]]
             if min(u0, u1) <= u <= max(u0, u1) and u0 != u1:
                 i, t = j, (u - u0) / (u1 - u0)
                 break
-        # (1 - t) * v0 + t * v1, not v0 + t * (v1 - v0): at a line's end it reads that point exactly.
+        if i < 0:
+            gaps = [abs(u - vals[j]) for j in line_u]
+            j = gaps.index(min(gaps))
+            i, t, beyond = (j, 0.0, gaps[j]) if j < n - 1 else (n - 2, 1.0, gaps[j])
+        # (1 - t) * v0 + t * v1, not v0 + t * (v1 - v0): at a line's point it reads that point exactly.
         at = (1.0 - t) * vals[line_v[i]] + t * vals[line_v[i + 1]]
-        d = (vals[ip] - at) * sign if end == "a" else (at - vals[ip]) * sign
+        d = ((vals[ip] - at) * sign if end == "a" else (at - vals[ip]) * sign) + beyond
         if d >= clear[k]:
             return 0.0
         s = scale[k]

@@ -23,10 +23,13 @@ and checks the file (every problem with its row); `holding` resolves the relatio
 An order relation's a or b may be a line: several points, space-separated, in their order
 along it (a drawn curve's points, or the two ends of a stretch of the head outline). The
 line's coordinate is read where the other point lies across the axis, on the straight piece
-between the two line points on either side of it (beyond the line's ends, at the nearer end),
-so a point is kept to one side of a line wherever along it the point lies. When the line gives
-way, those two points move, each in proportion to its share of the place read, so the line
-moves there by exactly what the bound asks; its S must come from a span (`of`).
+between the two line points on either side of it, so a point is kept to one side of a line
+wherever along it the point lies; beyond the line it is read at the line's point nearest across,
+receding at 45 degrees, so the relation lets go of a point that leaves the line behind without a
+jump. When the line gives way, those two points move, each in proportion to its share of the
+place read, so the line moves there by exactly what the bound asks; its S must come from a span
+(`of`). A line should not fold back across the axis: where two of its pieces lie across a point,
+the first is read.
 """
 
 from __future__ import annotations
