@@ -84,6 +84,61 @@ def test_the_faces_that_did_not_hold_together_now_do(seed: int, asymmetry: float
     assert defects.defects(face, scene) == []
 
 
+# Faces that did not hold together once the requests drew every population (scripts/defects.py's
+# worst cases): a mouth hardly wider than the nose (children, Kenyan and African-American profiles),
+# tall lips over a short lower face, a nasal root wide for the nose; and the relation that now acts.
+POPULATION_TABLE = [
+    ("nasolabial-through-wing-kenyan", 869830, "kenyan-18-30", 1.0,
+     ExpressionSpec(blend={"disgust": 100, "fear": 50, "surprise": 50}, intensity=50), "nasolabial-clear-of-wing"),
+    ("nasolabial-through-wing-child", 971153, "3dfn-3-female", 0.97,
+     ExpressionSpec("surprise", 75, variant="random", aus={1: 0.8, 5: 0.6, 12: 0.4}), "nasolabial-clear-of-wing"),
+    ("nasolabial-through-wing-african-american", 938689, "african-american-18-30-male", 0.47,
+     ExpressionSpec(aus={1: 0.4, 9: 0.8, 10: 0.6, 27: 0.8}), "nasolabial-clear-of-wing"),
+    ("mouth-corners-below-the-jaw", 601434, "african-american-18-30", 0.45,
+     ExpressionSpec(aus={15: 1.0, 16: 0.2, 20: 0.6, 23: 0.4, 25: 0.6}), "mouth-inside-jaw"),
+    ("nose-side-lines-cross-the-root-line", 46490, "hk-chinese-18-35", 0.38,
+     ExpressionSpec(aus={7: 0.8, 9: 1.0, 26: 0.6}, ruleset="paper"), "nose-sides-below-root"),
+    ("upper-lip-through-the-nostrils", 152156, "african-american-18-30", 0.16,
+     ExpressionSpec(aus={au: 1.0 for au in (2, 9, 10, 12, 16, 23, 24, 25, 26, 27)}, ruleset="paper"),
+     "lip-below-nostrils"),
+]
+
+
+@pytest.mark.parametrize(("seed", "population", "asymmetry", "spec", "relation"), [c[1:] for c in POPULATION_TABLE],
+                         ids=[c[0] for c in POPULATION_TABLE])
+def test_the_faces_of_every_population_hold_together(seed: int, population: str, asymmetry: float,
+                                                     spec: ExpressionSpec, relation: str):
+    face, scene = defects.draw(defects.Request(seed, population, asymmetry, spec))
+    assert defects.defects(face, scene) == []
+    assert face.relations_acted[relation] > 0
+
+
+@pytest.mark.parametrize(("seed", "population", "asymmetry", "spec", "relation"), [c[1:] for c in POPULATION_TABLE],
+                         ids=[c[0] for c in POPULATION_TABLE])
+def test_the_relations_of_every_population_act_smoothly(seed: int, population: str, asymmetry: float,
+                                                        spec: ExpressionSpec, relation: str):
+    """Those faces at 0-100% in steps of 0.25%: no point jumps, the lines these relations move (the
+    nasolabial line, the nose's side lines) included, while the same curves are drawn."""
+    ident = build_identity(seed, population, asymmetry)
+    model = face_model()
+    watched = np.unique(np.concatenate([_feature_points(), *(model.curves[c].index for c in model.curves
+                                                             if c.startswith(("nasolabial", "nose_side")))]))
+    previous, steps, acted = None, [], 0.0
+    for t in np.linspace(0.0, 1.0, 401):
+        aus = {au: v * t for au, v in spec.aus.items()} if spec.aus else None
+        intensity = spec.intensity * t if not spec.aus else 100.0 * t
+        face = express(ident, ExpressionSpec(spec.emotion, intensity, spec.variant, spec.blend, aus, spec.ruleset))
+        drawn = tuple(c.name for c in face.curves)
+        if previous is not None and previous[0] == drawn:
+            steps.append(np.abs(face.points[watched] - previous[1]).max())
+        previous = (drawn, face.points[watched])
+        acted = max(acted, face.relations_acted.get(relation, 0.0))
+    steps = np.array(steps)
+    assert acted > 0
+    assert steps.max() < 0.5
+    assert steps.max() < 4.0 * np.median(steps[steps > 0]) + 0.02
+
+
 @pytest.mark.parametrize("seed", [0, 7])
 def test_pupils_stay_mostly_visible_in_narrowed_eyes(seed: int):
     """The happiness + sadness blend narrowed the eyes until 29% of each pupil showed."""
