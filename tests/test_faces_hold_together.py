@@ -94,6 +94,8 @@ POPULATION_TABLE = [
      ExpressionSpec("surprise", 75, variant="random", aus={1: 0.8, 5: 0.6, 12: 0.4}), "nasolabial-clear-of-wing"),
     ("nasolabial-through-wing-african-american", 938689, "african-american-18-30-male", 0.47,
      ExpressionSpec(aus={1: 0.4, 9: 0.8, 10: 0.6, 27: 0.8}), "nasolabial-clear-of-wing"),
+    ("nasolabial-bends-back-past-the-wing-child", 70, "3dfn-3", 1.0, ExpressionSpec("happiness"),
+     "nasolabial-clear-of-wing"),
     ("mouth-corners-below-the-jaw", 601434, "african-american-18-30", 0.45,
      ExpressionSpec(aus={15: 1.0, 16: 0.2, 20: 0.6, 23: 0.4, 25: 0.6}), "mouth-inside-jaw"),
     ("nose-side-lines-cross-the-root-line", 46490, "hk-chinese-18-35", 0.38,
