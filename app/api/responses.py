@@ -11,6 +11,7 @@ from starlette.requests import Request
 from starlette.responses import Response
 
 from app.api.cache import Body
+from app.api.encoding import VARY, accepts_gzip, gzipped
 
 IMMUTABLE = "public, max-age=31536000, immutable"
 DOCUMENT = "public, max-age=3600"  # the model's documents: revalidated hourly (their ETag changes with the model)
@@ -50,3 +51,15 @@ def send(request: Request, body: Body, cache_control: str) -> Response:
         return not_modified_response(body.etag, cache_control)
     return Response(body.content, media_type=body.media_type,
                     headers={"ETag": body.etag, "Cache-Control": cache_control})
+
+
+def send_document(request: Request, body: Body, cache_control: str) -> Response:
+    """A model document, gzip-coded when the client accepts it (see app.api.encoding)."""
+    coded = accepts_gzip(request.headers.get("accept-encoding"))
+    chosen = gzipped(body) if coded else body
+    headers = {"ETag": chosen.etag, "Cache-Control": cache_control, "Vary": VARY}
+    if not_modified(request, chosen.etag):
+        return Response(status_code=304, headers=headers)
+    if coded:
+        headers["Content-Encoding"] = "gzip"
+    return Response(chosen.content, media_type=chosen.media_type, headers=headers)

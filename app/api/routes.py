@@ -30,6 +30,7 @@ from app.api.responses import (
     not_modified,
     not_modified_response,
     send,
+    send_document,
 )
 from app.config import Settings
 from app.model_docs import DOCUMENTS
@@ -87,7 +88,7 @@ def _face_handler(service: Service, suffix: str | None, cache_control: str, slot
 def _document_handler(name: str) -> Handler:
     async def document_route(request: Request) -> Response:
         _no_query(request)
-        return send(request, document(name), DOCUMENT)
+        return send_document(request, document(name), DOCUMENT)
 
     return document_route
 
