@@ -67,7 +67,8 @@ def _assert_says_nothing(text: str, key: dict, where: str) -> None:
     found = {w for w in WORDS if re.search(rf"(?<![a-z]){re.escape(w)}(?![a-z])", lowered)}
     assert not found, f"{where} names {found}"
     for item in key["items"]:
-        assert str(item["seed"]) not in text, f"{where} holds seed {item['seed']}"
+        # outside the tokens: base64 text may spell a number by chance
+        assert str(item["seed"]) not in lowered, f"{where} holds seed {item['seed']}"
 
 
 def test_the_answer_key_holds_the_answers(key: dict) -> None:

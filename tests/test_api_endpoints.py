@@ -184,8 +184,15 @@ def chunk_types(png: bytes) -> list[str]:
 
 def test_headers_do_not_give_the_answer_away(client: TestClient) -> None:
     r = client.get("/v1/faces.png?emotion=anger&intensity=81&seed=777")
-    text = " ".join(f"{k}: {v}" for k, v in r.headers.items()).lower()
-    assert "anger" not in text and "777" not in text
+    # The ETag (a hash) and the request id (random) are hex, whose digits may spell "777" by
+    # chance, and the length is a number: those are checked for their form, every other header
+    # for the words and numbers of the request.
+    assert re.fullmatch(r'"[0-9a-f]{32}"', r.headers["etag"])
+    assert re.fullmatch(r"[0-9a-f]{32}", r.headers["x-request-id"])
+    assert int(r.headers["content-length"]) == len(r.content)
+    formed = {"etag", "x-request-id", "content-length"}
+    text = " ".join(f"{k}: {v}" for k, v in r.headers.items() if k not in formed).lower()
+    assert "anger" not in text and "777" not in text and "81" not in text
 
 
 def test_manifest_curves_are_the_svg_paths(client: TestClient) -> None:
