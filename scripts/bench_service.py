@@ -1,7 +1,7 @@
 """HTTP benchmark of the service on loopback: requests/s and latency per kind of request.
 
     python scripts/bench_service.py [--duration 5] [--runs 3] [--connections 32] [--workers 1,2]
-                                    [--client auto|wrk|python] [--no-dicebear]
+                                    [--client auto|wrk|python] [--no-dicebear] [--baseline DIR]
 
 For each worker count it starts `python -m app serve` on 127.0.0.1 (access log off), then
 measures, one after the other:
@@ -24,6 +24,11 @@ a new seed each time; installed with npm into a scratch folder outside the repos
 scripts/bench_latency.py), facestim's own pipeline in-process (`app.pipeline.render` of a
 FaceRequest, a new seed each time), and GET /v1/faces.svg over one connection to one worker.
 With --runs N the whole sequence runs N times and two last tables give each value's range.
+
+--baseline DIR names a checkout of an earlier version (`git worktree add DIR <commit>`, with
+its own `.venv` if its dependencies differ): each run then also starts that version with one
+worker right after this one and measures its ceiling, cold SVG and cold PNG rows, so that the
+ratios this version / baseline come from the same run, not from numbers taken on another day.
 
 Traffic goes to the loopback address only. Every measurement lasts --duration seconds (plus
 a discarded second of warm-up per row), so a run takes about 20 x duration + 40 s.
@@ -99,10 +104,16 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-def start(workers: int, port: int) -> subprocess.Popen:
+def python_of(root: Path) -> str:
+    """The checkout's own interpreter when it has a virtual environment, else this one."""
+    own = root / ".venv" / "bin" / "python"
+    return str(own) if own != ROOT / ".venv" / "bin" / "python" and own.exists() else sys.executable
+
+
+def start(workers: int, port: int, root: Path = ROOT) -> subprocess.Popen:
     env = {**os.environ, "FACESTIM_HOST": "127.0.0.1", "FACESTIM_PORT": str(port),
            "FACESTIM_WORKERS": str(workers), "FACESTIM_LOG_LEVEL": "warning"}
-    server = subprocess.Popen([sys.executable, "-m", "app", "serve"], cwd=ROOT, env=env)
+    server = subprocess.Popen([python_of(root), "-m", "app", "serve"], cwd=root, env=env)
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
         try:
@@ -176,14 +187,14 @@ def measure(client: str, base: str, script: Path | None, scenario: str, etag: st
 
 
 def bench(workers: int, client: str, seconds: float, connections: int, script: Path | None,
-          run: int = 0) -> list[Result]:
+          run: int = 0, root: Path = ROOT, scenarios: tuple[str, ...] = SCENARIOS) -> list[Result]:
     port = free_port()
-    server = start(workers, port)
+    server = start(workers, port, root)
     base = f"http://127.0.0.1:{port}"
     try:
         etag = warm(base, workers)
         out = []
-        for n, scenario in enumerate(SCENARIOS):
+        for n, scenario in enumerate(scenarios):
             # A discarded second first, so that no row pays for the one before it; cold rows
             # warm up on seeds of their own.
             seeds = (run * 100 + workers * 10 + n) * 10**10
@@ -191,7 +202,7 @@ def bench(workers: int, client: str, seconds: float, connections: int, script: P
             stats = measure(client, base, script, scenario, etag, seconds, connections, seed_base=seeds)
             out.append(Result(scenario, workers, stats["requests"] / stats["seconds"], stats["p50"], stats["p99"],
                               stats["errors"]))
-        if workers == 1:
+        if workers == 1 and scenarios == SCENARIOS:
             stats = measure(client, base, script, "cold svg", etag, seconds, 1, seed_base=(run * 100 + 99) * 10**10)
             out.append(Result(SERIAL, 1, stats["requests"] / stats["seconds"], stats["p50"], stats["p99"],
                               stats["errors"]))
@@ -269,6 +280,30 @@ def range_tables(runs: list[tuple[list[Result], list[tuple[str, float, float, fl
     return "\n".join(lines)
 
 
+BASELINE_SCENARIOS = ("ceiling", "cold svg", "cold png")
+
+
+def baseline_table(ours: list[Result], theirs: list[Result]) -> str:
+    one = {r.scenario: r.rate for r in ours if r.workers == 1}
+    lines = ["| request, 1 worker | this version, req/s | baseline, req/s | this / baseline |",
+             "|---|---:|---:|---:|"]
+    for r in theirs:
+        lines.append(f"| {r.scenario} | {one[r.scenario]:,.0f} | {r.rate:,.0f} | {one[r.scenario] / r.rate:.2f}x |")
+    return "\n".join(lines)
+
+
+def baseline_ranges(pairs: list[tuple[list[Result], list[Result]]]) -> str:
+    lines = [f"against the baseline, ranges over {len(pairs)} runs", "",
+             "| request, 1 worker | this version, req/s | baseline, req/s | this / baseline |",
+             "|---|---:|---:|---:|"]
+    for scenario in BASELINE_SCENARIOS:
+        ours = [next(r.rate for r in o if r.workers == 1 and r.scenario == scenario) for o, _ in pairs]
+        theirs = [next(r.rate for r in t if r.scenario == scenario) for _, t in pairs]
+        lines.append(f"| {scenario} | {_span(ours)} | {_span(theirs)} | "
+                     f"{_span([a / b for a, b in zip(ours, theirs)], '{:.2f}', 'x')} |")
+    return "\n".join(lines)
+
+
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--duration", type=float, default=5.0, help="seconds per measurement")
@@ -278,9 +313,16 @@ def main() -> int:
     p.add_argument("--client", choices=("auto", "wrk", "python"), default="auto")
     p.add_argument("--no-dicebear", action="store_true", help="skip the DiceBear baseline (no node/npm)")
     p.add_argument("--scratch", type=Path, default=DEFAULT_SCRATCH, help="where npm installs DiceBear")
+    p.add_argument("--baseline", type=Path, default=None,
+                   help="a checkout of an earlier version to measure with 1 worker in the same runs")
     args = p.parse_args()
+    if args.baseline is not None and not (args.baseline / "app" / "__main__.py").exists():
+        p.error(f"--baseline {args.baseline}: not a checkout of this project (no app/__main__.py)")
+    if args.baseline is not None and "1" not in args.workers.split(","):
+        p.error("--baseline compares one worker: --workers must include 1")
     client = args.client if args.client != "auto" else ("wrk" if shutil.which("wrk") else "python")
     runs = []
+    pairs: list[tuple[list[Result], list[Result]]] = []
     with tempfile.TemporaryDirectory() as tmp:
         script = Path(tmp) / "bench.lua"
         script.write_text(WRK_SCRIPT)
@@ -298,8 +340,18 @@ def main() -> int:
             print()
             print(latency_table(rows, peer is not None))
             print(flush=True)
+            if args.baseline is not None:
+                theirs = bench(1, client, args.duration, args.connections, script, run, args.baseline.resolve(),
+                               BASELINE_SCENARIOS)
+                pairs.append((results, theirs))
+                print(f"baseline {args.baseline}\n")
+                print(baseline_table(results, theirs))
+                print(flush=True)
     if args.runs > 1:
         print(range_tables(runs, not args.no_dicebear))
+        if pairs:
+            print()
+            print(baseline_ranges(pairs))
     return 0
 
 
