@@ -219,7 +219,7 @@ def test_unit_moves_both_sides_symmetrically(rs_id: str, unit: tuple[int, ...], 
 PARTS = {
     "brow": {"p1", "p2", "pas1", "pas2", "os"},
     "forehead": {f"pt{k}" for k in range(1, 6)},
-    "between the brows": {"pis1", "pis2", "pis3"},
+    "between the brows": {"pis1", "pis2", "pis3", "pisw"},
     "eye": {"ps", "pi", "or"},
     "crow's feet": {f"po{k}" for k in range(1, 10)},
     "nose": {"al", "ac"},

@@ -103,6 +103,8 @@ POPULATION_TABLE = [
     ("upper-lip-through-the-nostrils", 152156, "african-american-18-30", 0.16,
      ExpressionSpec(aus={au: 1.0 for au in (2, 9, 10, 12, 16, 23, 24, 25, 26, 27)}, ruleset="paper"),
      "lip-below-nostrils"),
+    ("glabella-side-line-bows-across-the-centre-line", 330413, "3dfn-31", 1.0,
+     ExpressionSpec("anger", 25, ruleset="paper"), "glabella-lines-apart"),
 ]
 
 
@@ -120,11 +122,12 @@ def test_the_faces_of_every_population_hold_together(seed: int, population: str,
 def test_the_relations_of_every_population_act_smoothly(seed: int, population: str, asymmetry: float,
                                                         spec: ExpressionSpec, relation: str):
     """Those faces at 0-100% in steps of 0.25%: no point jumps, the lines these relations move (the
-    nasolabial line, the nose's side lines) included, while the same curves are drawn."""
+    nasolabial line, the nose's side lines, the lines between the brows) included, while the same
+    curves are drawn."""
     ident = build_identity(seed, population, asymmetry)
     model = face_model()
     watched = np.unique(np.concatenate([_feature_points(), *(model.curves[c].index for c in model.curves
-                                                             if c.startswith(("nasolabial", "nose_side")))]))
+                                                             if c.startswith(("nasolabial", "nose_side", "glabella")))]))
     previous, steps, acted = None, [], 0.0
     for t in np.linspace(0.0, 1.0, 401):
         aus = {au: v * t for au, v in spec.aus.items()} if spec.aus else None

@@ -185,8 +185,8 @@ TABLES = {
 }
 TABLES["addition"] = _both(*(f"pw{i}" for i in range(1, 7)))
 # Section 3.2's brow points, and the upper lip's shoulders (with their helper on the inner line), are
-# tested against a spline below.
-SUBDIVISION = _both("pas1", "pas2", "lsq", "stq", "alw")
+# tested against a spline below, as are the helpers on the nose line and on the lines between the brows.
+SUBDIVISION = _both("pas1", "pas2", "lsq", "stq", "alw", "pisw")
 
 
 @pytest.fixture(scope="module", params=PROFILES)
@@ -362,6 +362,40 @@ def test_the_nose_swell_helper_follows_the_expressed_nose(aus: dict, ruleset: st
         knots = np.array([face.point(n) for n in (f"mf_{side}", f"al_{side}", f"ac_{side}", "sn")])
         spline = CubicSpline([0.0, 1.0, 2.0, 3.0], knots, bc_type="natural")
         assert np.abs(np.array(face.point(f"alw_{side}")) - spline(1.375)).max() < 0.08
+
+
+def _glabella_spline(face, side: str) -> CubicSpline:
+    knots = np.array([face.point(f"pis{i}_{side}") for i in (1, 2, 3)])
+    return CubicSpline([0.0, 1.0, 2.0], knots, bc_type="natural")
+
+
+@pytest.mark.parametrize("profile", PROFILES)
+@pytest.mark.parametrize("seed", [None, 0, 7, "alice"])
+@pytest.mark.parametrize("asymmetry", [0.0, 1.0])
+def test_the_glabella_helper_lies_where_the_side_line_bows_nearest_the_midline(profile: str, seed,
+                                                                               asymmetry: float) -> None:
+    """pisw is the natural spline through pis1, pis2, pis3 at parameter 11/16, within a hundredth of a mm
+    of where the line between them comes nearest the midline; asymmetry moves it with its brow."""
+    ident = central_identity(profile) if seed is None else build_identity(seed, profile, asymmetry)
+    for side in ("l", "r"):
+        spline = _glabella_spline(ident, side)
+        assert ident.point(f"pisw_{side}") == pytest.approx(tuple(spline(0.6875)), abs=1e-6)
+        nearest = np.abs(spline(np.linspace(0.0, 1.0, 401))[:, 0]).min()
+        assert nearest <= abs(ident.point(f"pisw_{side}")[0]) < nearest + 0.01
+
+
+@pytest.mark.parametrize(("emotion", "ruleset"), [("anger", "paper"), ("anger", "refined"), ("sadness", "paper"),
+                                                  ("fear", "refined")])
+def test_the_glabella_helper_follows_the_expressed_lines(emotion: str, ruleset: str) -> None:
+    """The brows move the lines between them (attachments.csv), the refined set moves them by its own
+    rules, and the relations push them apart: the helper follows each, so it stays on the drawn line."""
+    from app.grammar.expression import ExpressionSpec, express
+
+    for seed in range(6):
+        face = express(build_identity(seed, "3dfn-31", 1.0), ExpressionSpec(emotion, ruleset=ruleset))
+        for side in ("l", "r"):
+            spline = _glabella_spline(face, side)
+            assert face.point(f"pisw_{side}") == pytest.approx(tuple(spline(0.6875)), abs=2e-3)
 
 
 @pytest.mark.parametrize("profile", PROFILES)

@@ -11,7 +11,7 @@ import pytest
 from app.errors import DataError
 from app.grammar.actions import load_spans
 from app.grammar.expression import ExpressionSpec, express
-from app.grammar.face_model import face_model
+from app.grammar.face_model import WRINKLE_HELPERS, face_model
 from app.grammar.holding import Holding, _floor
 from app.grammar.identity import build_identity
 from app.grammar.norms import DATA_DIR
@@ -58,7 +58,7 @@ def _rows() -> tuple[list[str], list[dict[str, str]]]:
 
 def _read(path):
     curves = face_model().curves
-    wrinkles = {p for c in curves.values() if c.kind == "wrinkle" for p in c.points}
+    wrinkles = {p for c in curves.values() if c.kind == "wrinkle" for p in c.points} | WRINKLE_HELPERS
     features = {p for c in curves.values() if c.kind != "wrinkle" for p in c.points}
     return read_relations(path, load_spans(), features, wrinkles - features)
 
@@ -89,6 +89,8 @@ BROKEN = [
     ("unknown-point", "eye-open", {"b": "pj"}, "unknown point(s) pj"),
     ("unknown-span", "jaw-opening", {"of": "jaw_z"}, "unknown span 'jaw_z'"),
     ("feature-reads-wrinkle", "lip-below-nose", {"a": "pb1_l"}, "may not read wrinkle points"),
+    ("feature-reads-wrinkle-helper", "lip-below-nose", {"a": "pisw_l"}, "may not read wrinkle points"),
+    ("feature-moves-wrinkle-helper", "brow-apart-from-nose", {"follow": "pisw:1"}, "either wrinkle points or feature"),
     ("moves-both-kinds", "crow-lines-apart", {"moves": "both", "a": "ex"}, "either wrinkle points or feature"),
     ("follow-without-points", "lip-below-nose", {"moves": "follow"}, "moves=follow needs points in 'follow'"),
     ("bad-follow", "chin-below-lips", {"follow": "pg_l:most"}, "follow must list point:weight"),

@@ -32,8 +32,11 @@ from app.grammar.seeding import Streams
 
 CURVE_KINDS = ("feature", "wrinkle", "contour", "pupil")
 # Points no curve draws: Table 3.13's, and the helpers relations read (the inner lip's shoulders,
-# the swell of the nose line beside the nostril wing).
-AUXILIARY_POINTS = ("n", "se", "tr", "ft_l", "ft_r", "t_l", "t_r", "stq_l", "stq_r", "alw_l", "alw_r")
+# the swell of the nose line beside the nostril wing, the bow of the side lines between the brows).
+AUXILIARY_POINTS = ("n", "se", "tr", "ft_l", "ft_r", "t_l", "t_r", "stq_l", "stq_r", "alw_l", "alw_r",
+                    "pisw_l", "pisw_r")
+# Helpers that lie on a wrinkle's line: the relations that move the wrinkle move them with it.
+WRINKLE_HELPERS = frozenset({"pisw_l", "pisw_r"})
 
 
 class FaceModelError(DataError):
@@ -246,7 +249,7 @@ def load_face_model(data_dir: Path = DATA_DIR) -> FaceModel:
     lm = landmark_model()
     curves = load_curves(data_dir / "curves.csv", lm)
     spec = read_json(data_dir / "face_grammar.json")
-    wrinkle_points = {p for c in curves.values() if c.kind == "wrinkle" for p in c.points}
+    wrinkle_points = {p for c in curves.values() if c.kind == "wrinkle" for p in c.points} | WRINKLE_HELPERS
     feature_points = {p for c in curves.values() if c.kind != "wrinkle" for p in c.points}
     relations = read_relations(data_dir / "relations.csv", load_spans(data_dir / "spans.csv"), feature_points,
                                wrinkle_points - feature_points)
