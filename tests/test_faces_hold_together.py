@@ -105,6 +105,8 @@ POPULATION_TABLE = [
      "lip-below-nostrils"),
     ("glabella-side-line-bows-across-the-centre-line", 330413, "3dfn-31", 1.0,
      ExpressionSpec("anger", 25, ruleset="paper"), "glabella-lines-apart"),
+    ("nasolabial-line-into-the-lower-lid", 41, "african-american-18-30", 1.0, ExpressionSpec("happiness"),
+     "nasolabial-below-lid"),
 ]
 
 
