@@ -47,8 +47,19 @@ def _byte(position: int, value: int) -> np.uint64:
     return row.view(np.uint64)[0]
 
 
-_DIGITS = _digit_table()
+def _signed_table(rows: np.ndarray) -> np.ndarray:
+    """`rows` for q = 0..99999 and, at index 2 * 10**5 - k, q = -k with its minus sign: indexed by q
+    itself (take reads a negative index from the end), one lookup spells magnitude and sign."""
+    table = np.zeros(2 * 10**5, dtype=np.uint64)
+    table[:10**5] = rows
+    table[10**5 + 1:] = rows[:0:-1] | _MINUS  # index 2e5 - k holds -k, k = 99999..1
+    table.setflags(write=False)
+    return table
+
+
 _PREFIX, _MINUS = _byte(0, 1), _byte(1, ord("-"))
+_DIGITS = _digit_table()
+_SIGNED = _signed_table(_DIGITS)
 
 
 def fixed(q: int, decimals: int) -> str:
@@ -65,24 +76,29 @@ def fixed_mm(value: float) -> str:
     return fixed(round(value * 100), 2)
 
 
+def prefix_bits(prefix: np.ndarray) -> np.ndarray:
+    """One-byte prefixes as the rows `spell` ORs them into (worth keeping where a plan repeats)."""
+    bits = prefix.astype(np.uint64) * _PREFIX
+    bits.setflags(write=False)
+    return bits
+
+
 def spell(values: np.ndarray, prefix: np.ndarray) -> bytes:
-    """Each value in mm written to 0.01 mm shortest-form, after its one-byte prefix (never NUL)."""
+    """Each value in mm written to 0.01 mm shortest-form, after its one-byte prefix (never NUL):
+    `prefix` as bytes (uint8) or as `prefix_bits`."""
     if values.size and not np.abs(values).max() <= LIMIT_MM:  # also catches NaN
         raise ValueError(f"stroke coordinates must be finite and within +-{LIMIT_MM:g} mm")
-    q = np.rint(values * 100).astype(np.intp)
-    # One 8-byte row per number: prefix, sign, "ddd.dd", the bytes not written 0.
-    rows = _DIGITS.take(np.abs(q))
-    rows |= prefix.astype(np.uint64) * _PREFIX
-    rows |= (q < 0) * _MINUS  # q is an integer, so never "-0"
+    # One 8-byte row per number: prefix, sign, "ddd.dd", the bytes not written 0. q is an
+    # integer, so never "-0".
+    rows = _SIGNED.take(np.rint(values * 100).astype(np.intp))
+    rows |= prefix if prefix.dtype == np.uint64 else prefix_bits(prefix)
     return rows.tobytes().translate(None, b"\0")
 
 
 def runs_prefix(prefixes: list[np.ndarray]) -> np.ndarray:
-    """The prefixes of several runs of numbers as `spell_runs` spells them, each run's end marked
-    (worth keeping: a document's runs have the same prefixes face after face)."""
-    out = np.concatenate([part for p in prefixes for part in (p, _CUT_PREFIX)])
-    out.setflags(write=False)
-    return out
+    """The prefixes of several runs of numbers as `spell_runs` spells them, each run's end marked,
+    as `prefix_bits` (worth keeping: a document's runs have the same prefixes face after face)."""
+    return prefix_bits(np.concatenate([part for p in prefixes for part in (p, _CUT_PREFIX)]))
 
 
 def spell_runs(values: list[np.ndarray], prefix: np.ndarray) -> list[bytes]:
