@@ -31,7 +31,9 @@ _MIN, _MAX = np.minimum.reduce, np.maximum.reduce
 
 def bounds(points: np.ndarray) -> Box:
     """The smallest box holding (n, 2) points."""
-    # A column at a time and the ufuncs' own reduce: a face writes a few boxes, and NumPy's
-    # axis-0 reduction over two columns, through ndarray.min, costs twice as much.
-    xs, ys = points[:, 0], points[:, 1]
-    return Box(float(_MIN(xs)), float(_MIN(ys)), float(_MAX(xs)), float(_MAX(ys)))
+    # The ufuncs' own reduce along contiguous rows of the transposed copy: a face writes a few
+    # boxes, and a reduction down a column (strided), or through ndarray.min, costs more.
+    columns = points.T.copy()
+    x0, y0 = _MIN(columns, axis=1).tolist()
+    x1, y1 = _MAX(columns, axis=1).tolist()
+    return Box(x0, y0, x1, y1)
