@@ -187,7 +187,8 @@ def prototype_outlines(neutral: np.ndarray, rules: RuleSet) -> np.ndarray:
     # Whether the rules moved the outline, read before the relations act: where no relation acts
     # (hold_outline reports nothing), they move nothing, so it is the same question asked after.
     ruled = deltas.take(contour, axis=1).any(axis=(1, 2)).tolist()
-    kept = [k for k, delta in enumerate(deltas) if model.holding.hold_outline(neutral, delta) or ruled[k]]
+    held = model.holding.hold_outlines(neutral, deltas)
+    kept = [k for k, acted in enumerate(held) if acted or ruled[k]]
     return neutral.take(contour, axis=0) + deltas.take(kept, axis=0).take(contour, axis=1)
 
 

@@ -31,6 +31,14 @@ from app.grammar.landmarks import point_index
 from app.grammar.relations import Relation
 
 
+def _op_slots(op: tuple) -> set[int]:
+    """The slots a compiled op reads or moves (its points, its line's, those that follow it)."""
+    follow = {j for j, _ in op[10 if op[0] == "line" else 8]}
+    if op[0] == "line":
+        return {op[1], op[2], *op[3], *op[4]} | follow
+    return {j for j in op[1:4] if j >= 0} | follow
+
+
 def _floor(d: float, low: float, band: float) -> float:
     """d kept above `low`: unchanged from low + band up, an exponential approach below (C1)."""
     top = low + band
@@ -106,6 +114,8 @@ class Holding:
         self.clear = np.array([r.gap + r.soft for r in relations])
         self.feature_ops = tuple(op for op, r in zip(self.ops, relations) if not r.wrinkle)
         self._outline_ops: tuple[tuple, ...] = ()
+        self._outline_slots: tuple[int, ...] = ()
+        self._outline_flat = np.zeros(0, dtype=np.intp)
         self._by_list: dict[int, tuple[list, tuple[tuple[tuple, ...], tuple[tuple, ...]]]] = {}
         self._by_neutral: dict[int, tuple[np.ndarray, tuple]] = {}
         self._by_names: dict[tuple[str, ...], tuple[tuple[tuple, ...], tuple[tuple, ...]]] = {}
@@ -168,17 +178,31 @@ class Holding:
                   ({*r.moved(), *(p for p, _ in r.follow)}) & outline]
         self._outline_ops = tuple(self.ops[k] for k in moving)
         self.outline_reads = frozenset(p for k in moving for p in self.relations[k].points()) | outline
+        # The few slots those ops read or move (and the points attached to them): all hold_outline gathers.
+        touched = {j for op in self._outline_ops for j in _op_slots(op)}
+        touched |= {k for j in touched for k, _ in self._deps.get(j, ())}
+        self._outline_slots = tuple(sorted(touched))
+        self._outline_flat = self.slots[list(self._outline_slots)]
 
     def hold_outline(self, neutral: np.ndarray, delta: np.ndarray) -> dict[str, float]:
         """Only the relations that move the head outline (the chin's), on neutral + delta (delta takes
         their movements in place): what framing a prototype needs. The lip relations above them move a
         prototype's lower lip by a fraction of a millimetre at most, so they are left out here."""
+        return self.hold_outlines(neutral, delta[None])[0]
+
+    def hold_outlines(self, neutral: np.ndarray, deltas: np.ndarray) -> list[dict[str, float]]:
+        """`hold_outline` on each of a stack of deltas (k, P, 2), C-contiguous (each takes its
+        movements in place): framing holds every prototype of an identity, its slots read in one call."""
         scale, clear, base_arr, base = self._neutral(neutral)
-        flat_d = delta.reshape(-1)
-        vals = (base_arr + flat_d[self.slots]).tolist()
-        acted: dict[str, float] = {}
-        self._apply(self._run(self._outline_ops, vals, scale, clear, base, acted), vals, flat_d)
-        return acted
+        flat, at = deltas.reshape(len(deltas), -1), self._outline_flat
+        out = []
+        # The ops read and move slots by number: a dict of the few they touch serves as the list of all.
+        for row, flat_d in zip((neutral.reshape(-1).take(at) + flat[:, at]).tolist(), flat):
+            vals = dict(zip(self._outline_slots, row))
+            acted: dict[str, float] = {}
+            self._apply(self._run(self._outline_ops, vals, scale, clear, base, acted), vals, flat_d)
+            out.append(acted)
+        return out
 
     def _neutral(self, neutral: np.ndarray) -> tuple[list[float], list[float], np.ndarray, list[float]]:
         """Per op its scale S and its clear distance (gap + soft) * S; the slots' neutral values.
