@@ -21,6 +21,7 @@ Every drawn value is the inverse-CDF image of one uniform from the stream named
 from __future__ import annotations
 
 import math
+import operator
 from dataclasses import dataclass
 from statistics import NormalDist
 
@@ -108,11 +109,30 @@ class MeasurementSampler:
         self._ind_cdf_lo = ndtr(-1.0)
         self._ind_cdf_span = ndtr(1.0) - ndtr(-1.0)
         self._u_pos = {n: i for i, n in enumerate(self._drawn)}
-        # A relation's root is drawn from a range fixed per profile: its CDF bounds are too.
-        self._root_cdf = []
+        # A relation's root is drawn from a range fixed per profile: its CDF bounds are too. Each
+        # root's splits, in the order `_split` visits them, with the constants each step reads.
+        self._root_steps = []
         for name in self._split_roots:
             (lo, hi), norm = self._ranges[name], self.norms[name]
-            self._root_cdf.append((_STD.cdf((lo - norm.mean) / norm.sd), _STD.cdf((hi - norm.mean) / norm.sd)))
+            cdf = (_STD.cdf((lo - norm.mean) / norm.sd), _STD.cdf((hi - norm.mean) / norm.sd))
+            self._root_steps.append((self.index[name], norm.mean, norm.sd, *cdf, self._u_pos[name],
+                                     tuple(self._split_steps(name))))
+        # A derived value's terms as (indices, coefficients), for one map over the values.
+        self._derived_terms = [(out, tuple(i for i, _ in terms), tuple(c for _, c in terms), const)
+                               for out, terms, const in self._derived]
+
+    def _split_steps(self, name: str) -> list[tuple]:
+        """The splits under `name` (itself first), depth first: a part's own splits before the
+        remainder's, as `_split_batch` visits them; each as the constants its step reads."""
+        s = self._splits[name]
+        part, rem = self.names[s.part], self.names[s.remainder]
+        norm = self.norms[part]
+        steps = [(s.total, s.part, s.remainder, s.c_part, s.c_rem, *self._ranges[part], *self._ranges[rem],
+                  norm.mean, norm.sd, self._u_pos[part])]
+        for sub in (part, rem):
+            if sub in self._splits:
+                steps += self._split_steps(sub)
+        return steps
 
     def uniforms(self, streams: Streams) -> np.ndarray:
         return streams.uniforms_for_keys(self._keys)
@@ -151,12 +171,18 @@ class MeasurementSampler:
         v, uu = [0.0] * len(self.names), u.tolist()
         for i, value in zip(self._ind_out_list, independent.tolist()):
             v[i] = value
-        for name, (a, b) in zip(self._split_roots, self._root_cdf):
-            norm = self.norms[name]
-            v[self.index[name]] = norm.mean + norm.sd * _STD.inv_cdf(a + uu[self._u_pos[name]] * (b - a))
-            self._split(name, v, uu)
-        for out, terms, const in self._derived:
-            v[out] = const + sum(c * v[i] for i, c in terms)
+        for out, mean, sd, a, b, pos, steps in self._root_steps:
+            v[out] = mean + sd * _STD.inv_cdf(a + uu[pos] * (b - a))
+            # Each split, as `_split_batch` resolves it, with Python floats.
+            for total_i, part, remainder, c_part, c_rem, plo, phi, rlo, rhi, p_mean, p_sd, p_pos in steps:
+                total = v[total_i]
+                lo = max(plo, (total - c_rem * rhi) / c_part)
+                hi = min(phi, (total - c_rem * rlo) / c_part)
+                v[part] = _truncnorm(uu[p_pos], p_mean, p_sd, lo, hi)
+                v[remainder] = (total - c_part * v[part]) / c_rem
+        get = v.__getitem__
+        for out, idx, coef, const in self._derived_terms:
+            v[out] = const + sum(map(operator.mul, coef, map(get, idx)))
         return np.array(v)
 
     def from_uniforms_batch(self, u: np.ndarray, relations_only: bool = False) -> np.ndarray:
@@ -195,21 +221,6 @@ class MeasurementSampler:
         for sub in (part, rem):
             if sub in self._splits:
                 self._split_batch(sub, values, u)
-
-    def _split(self, name: str, values: list[float], u: list[float]) -> None:
-        s = self._splits[name]
-        part, rem = self.names[s.part], self.names[s.remainder]
-        total = values[s.total]
-        rlo, rhi = self._ranges[rem]
-        plo, phi = self._ranges[part]
-        lo = max(plo, (total - s.c_rem * rhi) / s.c_part)
-        hi = min(phi, (total - s.c_rem * rlo) / s.c_part)
-        norm = self.norms[part]
-        values[s.part] = _truncnorm(u[self._u_pos[part]], norm.mean, norm.sd, lo, hi)
-        values[s.remainder] = (total - s.c_part * values[s.part]) / s.c_rem
-        for sub in (part, rem):
-            if sub in self._splits:
-                self._split(sub, values, u)
 
     def as_dict(self, values: np.ndarray) -> dict[str, float]:
         return dict(zip(self.names, values.tolist()))
