@@ -19,7 +19,7 @@ import numpy as np
 from app.geometry.box import bounds
 from app.geometry.splines import bezier_matrix
 from app.grammar.expression import ExpressedFace
-from app.grammar.face_model import face_model
+from app.grammar.face_model import Curve, face_model
 from app.grammar.frame import Frame
 from app.grammar.landmarks import point_index
 from app.render.scene import Circle, Scene, StrokeLayout, Strokes, stroke_layout
@@ -44,6 +44,22 @@ def _drawing(names: tuple[str, ...]) -> _Drawing:
     index = np.concatenate([np.zeros(0, np.intp), *(c.index for c in lines)])
     pupils = tuple((c.name, int(c.index[0]), c.name.removeprefix("pupil")) for c in curves if c.kind == "pupil")
     return _Drawing(layout, index, pupils)
+
+
+# Derivations that draw nothing at random hand out the same curve list every time
+# (FaceModel.derive_with_curves), so the list itself keys its drawing first: a pointer, not a
+# tuple of names hashed per face. The entry holds the list, so its id stays its own.
+_BY_LIST: dict[int, tuple[list[Curve], _Drawing]] = {}
+
+
+def _drawing_of(curves: list[Curve]) -> _Drawing:
+    hit = _BY_LIST.get(id(curves))
+    if hit is not None and hit[0] is curves:
+        return hit[1]
+    drawing = _drawing(tuple(c.name for c in curves))
+    if len(_BY_LIST) < 4096:
+        _BY_LIST[id(curves)] = (curves, drawing)
+    return drawing
 
 
 @lru_cache(maxsize=1)
@@ -75,10 +91,10 @@ def _feature_points() -> np.ndarray:
 
 
 def depict(face: ExpressedFace, frame: Frame) -> Scene:
-    drawing = _drawing(tuple(c.name for c in face.curves))
+    drawing = _drawing_of(face.curves)
     widths = face.widths
     strokes = Strokes(drawing.layout, face.points.take(drawing.index, axis=0),
-                      tuple(widths[n] for n in drawing.layout.names))
+                      tuple(map(widths.__getitem__, drawing.layout.names)))
     radius = face.identity.measurements["pupil_radius"]
     circles = []
     for name, point, side in drawing.pupils:
