@@ -23,9 +23,19 @@ import numpy as np
 from app.errors import InputError
 
 SEED_MAX = 2**63 - 1
-_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
-_M1 = np.uint64(0xBF58476D1CE4E5B9)
-_M2 = np.uint64(0x94D049BB133111EB)
+
+
+def _constant(value: int) -> np.ndarray:
+    """A uint64 constant as a read-only 0-d array: an array operand costs a ufunc less than a
+    NumPy scalar, which is converted on every call (a face's uniforms take two dozen calls)."""
+    out = np.array(value, dtype=np.uint64)
+    out.setflags(write=False)
+    return out
+
+
+_GOLDEN = _constant(0x9E3779B97F4A7C15)
+_M1 = _constant(0xBF58476D1CE4E5B9)
+_M2 = _constant(0x94D049BB133111EB)
 
 
 class SeedError(InputError):
@@ -60,7 +70,7 @@ def stream_keys(names: list[str] | tuple[str, ...]) -> np.ndarray:
     return np.array([stream_key(n) for n in names], dtype=np.uint64)
 
 
-_SHIFTS = tuple(np.uint64(k) for k in (30, 27, 31, 11))
+_SHIFTS = tuple(_constant(k) for k in (30, 27, 31, 11))
 
 
 def _splitmix64(z: np.ndarray, scratch: np.ndarray) -> np.ndarray:
@@ -105,7 +115,7 @@ class Streams:
         # A normalized seed (what IdentitySpec holds) is taken as it is, so that a request
         # normalizes its seed once; anything else goes through normalize_seed.
         self.seed = seed if type(seed) is int and 0 <= seed <= SEED_MAX else normalize_seed(seed)
-        self._seed_mix = np.uint64(_splitmix64_int(self.seed))
+        self._seed_mix = np.array(_splitmix64_int(self.seed), dtype=np.uint64)  # 0-d, as `_constant`
 
     def uniforms_for_keys(self, keys: np.ndarray, index: int = 0) -> np.ndarray:
         """The `index`-th uniform in (0, 1) of each stream whose key is given (vectorized)."""
