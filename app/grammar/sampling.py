@@ -106,8 +106,9 @@ class MeasurementSampler:
         self._ind_out_list = self._ind_out.tolist()
         self._ind_mean = np.array([n.mean for n in norms])
         self._ind_sd = np.array([n.sd for n in norms])
-        self._ind_cdf_lo = ndtr(-1.0)
-        self._ind_cdf_span = ndtr(1.0) - ndtr(-1.0)
+        # Python floats: a NumPy scalar operand is converted to an array on every call.
+        self._ind_cdf_lo = float(ndtr(-1.0))
+        self._ind_cdf_span = float(ndtr(1.0) - ndtr(-1.0))
         self._u_pos = {n: i for i, n in enumerate(self._drawn)}
         # A relation's root is drawn from a range fixed per profile: its CDF bounds are too. Each
         # root's splits, in the order `_split` visits them, with the constants each step reads.
