@@ -156,7 +156,7 @@ class Holding:
         acted: dict[str, float] = {}
         points = neutral + follow(delta)
         flat_p = points.reshape(-1)
-        vals = flat_p[self.slots].tolist()
+        vals = flat_p.take(self.slots).tolist()
         moved = self._run(feature_ops, vals, scale, clear, base, acted)
         if moved:
             # The attachments, for the few points the relations moved (cheaper than follow()).
@@ -168,7 +168,7 @@ class Holding:
                     acc[k] = acc.get(k, 0.0) + w * d
             flat_p[list(acc)] += list(acc.values())
         if wrinkle_ops:
-            vals = flat_p[self.slots].tolist()
+            vals = flat_p.take(self.slots).tolist()
             self._apply(self._run(wrinkle_ops, vals, scale, clear, base, acted), vals, flat_p)
         return points, acted
 
@@ -197,7 +197,7 @@ class Holding:
         flat, at = deltas.reshape(len(deltas), -1), self._outline_flat
         out = []
         # The ops read and move slots by number: a dict of the few they touch serves as the list of all.
-        for row, flat_d in zip((neutral.reshape(-1).take(at) + flat[:, at]).tolist(), flat):
+        for row, flat_d in zip((neutral.reshape(-1).take(at) + flat.take(at, axis=1)).tolist(), flat):
             vals = dict(zip(self._outline_slots, row))
             acted: dict[str, float] = {}
             self._apply(self._run(self._outline_ops, vals, scale, clear, base, acted), vals, flat_d)
@@ -215,8 +215,8 @@ class Holding:
         if hit is not None and hit[0] is neutral:
             return hit[1]
         flat_n = neutral.reshape(-1)
-        scale = np.abs(flat_n[self.span_a] - flat_n[self.span_b])
-        base_arr = flat_n[self.slots]
+        scale = np.abs(flat_n.take(self.span_a) - flat_n.take(self.span_b))
+        base_arr = flat_n.take(self.slots)
         out = (scale.tolist(), (scale * self.clear).tolist(), base_arr, base_arr.tolist())
         if not neutral.flags.writeable:
             if len(self._by_neutral) >= 512:
