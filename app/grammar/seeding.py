@@ -109,17 +109,19 @@ def _to_unit(bits: np.ndarray, scratch: np.ndarray) -> np.ndarray:
 class Streams:
     """The named random streams of one face."""
 
-    __slots__ = ("_seed_mix", "seed")
+    __slots__ = ("_mix", "seed")
 
     def __init__(self, seed: int | str) -> None:
         # A normalized seed (what IdentitySpec holds) is taken as it is, so that a request
         # normalizes its seed once; anything else goes through normalize_seed.
         self.seed = seed if type(seed) is int and 0 <= seed <= SEED_MAX else normalize_seed(seed)
-        self._seed_mix = np.array(_splitmix64_int(self.seed), dtype=np.uint64)  # 0-d, as `_constant`
+        # The seed mixed once, XORed into every stream key: a Python int, which a uint64 array
+        # takes as an operand of its own type (NEP 50) and the scalar paths use as it is.
+        self._mix = _splitmix64_int(self.seed)
 
     def uniforms_for_keys(self, keys: np.ndarray, index: int = 0) -> np.ndarray:
         """The `index`-th uniform in (0, 1) of each stream whose key is given (vectorized)."""
-        z = keys ^ self._seed_mix
+        z = keys ^ self._mix
         scratch = np.empty_like(z)
         _splitmix64(z, scratch)
         if index:
@@ -128,7 +130,7 @@ class Streams:
 
     def uniforms(self, name: str, count: int) -> np.ndarray:
         """The first `count` uniforms of one stream."""
-        z = np.full(count, stream_key(name) ^ int(self._seed_mix), dtype=np.uint64)
+        z = np.full(count, stream_key(name) ^ self._mix, dtype=np.uint64)
         scratch = np.empty_like(z)
         _splitmix64(z, scratch)
         z += np.arange(count, dtype=np.uint64) * _GOLDEN
@@ -136,7 +138,7 @@ class Streams:
 
     def uniform(self, name: str, index: int = 0) -> float:
         """One uniform in (0, 1) from the named stream (equal to `uniforms_for_keys`)."""
-        z = _splitmix64_int(stream_key(name) ^ int(self._seed_mix))
+        z = _splitmix64_int(stream_key(name) ^ self._mix)
         z = _splitmix64_int((z + index * 0x9E3779B97F4A7C15) & 0xFFFFFFFFFFFFFFFF)
         return ((z >> 11) + 0.5) * (1.0 / 9007199254740992.0)
 
