@@ -100,5 +100,5 @@ def depict(face: ExpressedFace, frame: Frame) -> Scene:
     for name, point, side in drawing.pupils:
         x, y = face.points[point].tolist()
         circles.append(Circle(name, (x, y), radius, True, widths[name], _eye_opening(face, side)))
-    face_box = frame.face.union(bounds(face.points.take(_feature_points(), axis=0)))
+    face_box = bounds(face.points.take(_feature_points(), axis=0), frame.face)
     return Scene(strokes, tuple(circles), frame.head, face_box)

@@ -70,7 +70,7 @@ def _view_box(box: Box, padding: float) -> tuple[int, int, int]:
 def _crop_box(scene: Scene, crop: str, points: np.ndarray) -> Box:
     if crop == "face":
         return scene.face
-    return scene.head.union(bounds(points)) if len(points) else scene.head
+    return bounds(points, scene.head) if len(points) else scene.head
 
 
 def crop_box(scene: Scene, crop: str) -> Box:
