@@ -15,7 +15,8 @@ from app.errors import InputError
 
 def bounded(value: object, low: float, high: float, decimals: int, field: str, unit: str = "") -> float:
     """`value` as a float rounded to `decimals`, or an InputError naming `field` and the range."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+    if type(value) is not float and type(value) is not int and (  # plain numbers skip the ABC check
+            isinstance(value, bool) or not isinstance(value, numbers.Real)):
         allowed = f"a number {low:g}..{high:g}{unit}"
         raise InputError(f"{field} must be a number, not {value!r}; allowed: {allowed}", field=field, value=value,
                          allowed=allowed)

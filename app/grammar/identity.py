@@ -183,9 +183,10 @@ def _asymmetry_offsets(streams: Streams) -> np.ndarray:
 
 
 def _frozen(identity: Identity) -> Identity:
-    """Cached identities are shared by every request: make their data read-only."""
+    """Cached identities are shared by every request: make their data read-only (the measurements
+    are a dict made for this identity alone, so a read-only view of it is enough)."""
     identity.neutral.setflags(write=False)
-    object.__setattr__(identity, "measurements", MappingProxyType(dict(identity.measurements)))
+    object.__setattr__(identity, "measurements", MappingProxyType(identity.measurements))
     return identity
 
 

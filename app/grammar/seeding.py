@@ -44,6 +44,8 @@ class SeedError(InputError):
 
 def normalize_seed(seed: int | str) -> int:
     """An integer seed as given, or a string hashed (SHA-256, first 63 bits) into one."""
+    if type(seed) is int and 0 <= seed <= SEED_MAX:  # the common case, before the ABC checks
+        return seed
     if isinstance(seed, bool):
         raise SeedError(f"seed must be an integer 0..{SEED_MAX} or a string, not a boolean")
     if isinstance(seed, numbers.Integral):
