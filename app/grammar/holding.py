@@ -166,7 +166,8 @@ class Holding:
                 acc[f] = acc.get(f, 0.0) + d
                 for k, w in self._attached.get(f, ()):
                     acc[k] = acc.get(k, 0.0) + w * d
-            flat_p[list(acc)] += list(acc.values())
+            for k, d in acc.items():  # a few points: scalar adds beat lists made into arrays
+                flat_p[k] += d
         if wrinkle_ops:
             vals = flat_p.take(self.slots).tolist()
             self._apply(self._run(wrinkle_ops, vals, scale, clear, base, acted), vals, flat_p)
