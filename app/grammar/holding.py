@@ -112,6 +112,10 @@ class Holding:
         self.span_a = np.array(span_a, dtype=np.intp)
         self.span_b = np.array(span_b, dtype=np.intp)
         self.clear = np.array([r.gap + r.soft for r in relations])
+        # The slots whose neutral value an op reads (a limit's point, both points that give way):
+        # a few, kept per identity as a dict where a list of every slot would be ~120 floats.
+        self._base_slots = sorted({op[1] for op in ops if op[0] == "limit"} |
+                                  {j for op in ops if op[0] == "order" and op[4] == "both" for j in op[1:3]})
         self.feature_ops = tuple(op for op, r in zip(self.ops, relations) if not r.wrinkle)
         self._outline_ops: tuple[tuple, ...] = ()
         self._outline_slots: tuple[int, ...] = ()
@@ -205,8 +209,9 @@ class Holding:
             out.append(acted)
         return out
 
-    def _neutral(self, neutral: np.ndarray) -> tuple[list[float], list[float], np.ndarray, list[float]]:
-        """Per op its scale S and its clear distance (gap + soft) * S; the slots' neutral values.
+    def _neutral(self, neutral: np.ndarray) -> tuple[list[float], list[float], np.ndarray, dict[int, float]]:
+        """Per op its scale S and its clear distance (gap + soft) * S; the slots' neutral values (all,
+        and those the ops read by slot).
 
         They depend on the identity alone: a game shows one character's many expressions, so the
         last few hundred identities' values are kept, keyed by their (read-only, cached) neutral
@@ -218,7 +223,8 @@ class Holding:
         flat_n = neutral.reshape(-1)
         scale = np.abs(flat_n.take(self.span_a) - flat_n.take(self.span_b))
         base_arr = flat_n.take(self.slots)
-        out = (scale.tolist(), (scale * self.clear).tolist(), base_arr, base_arr.tolist())
+        base = dict(zip(self._base_slots, base_arr.take(self._base_slots).tolist()))
+        out = (scale.tolist(), (scale * self.clear).tolist(), base_arr, base)
         if not neutral.flags.writeable:
             if len(self._by_neutral) >= 512:
                 self._by_neutral.pop(next(iter(self._by_neutral)))
@@ -231,7 +237,7 @@ class Holding:
             target[slots[j]] += d
 
     def _run(self, ops: tuple[tuple, ...], vals: list[float], scale: list[float], clear: list[float],
-             base: list[float], acted: dict[str, float]) -> dict[int, float]:
+             base: dict[int, float], acted: dict[str, float]) -> dict[int, float]:
         """Resolve the ops in order on `vals`; slot -> the movement the relations gave it.
 
         A moved point's dependents (points attached to it, attachments.csv) move with it in
