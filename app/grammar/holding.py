@@ -31,6 +31,14 @@ from app.grammar.landmarks import point_index
 from app.grammar.relations import Relation
 
 
+def _op_slots(op: tuple) -> set[int]:
+    """The slots a compiled op reads or moves (its points, its line's, those that follow it)."""
+    follow = {j for j, _ in op[10 if op[0] == "line" else 8]}
+    if op[0] == "line":
+        return {op[1], op[2], *op[3], *op[4]} | follow
+    return {j for j in op[1:4] if j >= 0} | follow
+
+
 def _floor(d: float, low: float, band: float) -> float:
     """d kept above `low`: unchanged from low + band up, an exponential approach below (C1)."""
     top = low + band
@@ -104,8 +112,14 @@ class Holding:
         self.span_a = np.array(span_a, dtype=np.intp)
         self.span_b = np.array(span_b, dtype=np.intp)
         self.clear = np.array([r.gap + r.soft for r in relations])
+        # The slots whose neutral value an op reads (a limit's point, both points that give way):
+        # a few, kept per identity as a dict where a list of every slot would be ~120 floats.
+        self._base_slots = sorted({op[1] for op in ops if op[0] == "limit"} |
+                                  {j for op in ops if op[0] == "order" and op[4] == "both" for j in op[1:3]})
         self.feature_ops = tuple(op for op, r in zip(self.ops, relations) if not r.wrinkle)
         self._outline_ops: tuple[tuple, ...] = ()
+        self._outline_slots: tuple[int, ...] = ()
+        self._outline_flat = np.zeros(0, dtype=np.intp)
         self._by_list: dict[int, tuple[list, tuple[tuple[tuple, ...], tuple[tuple, ...]]]] = {}
         self._by_neutral: dict[int, tuple[np.ndarray, tuple]] = {}
         self._by_names: dict[tuple[str, ...], tuple[tuple[tuple, ...], tuple[tuple, ...]]] = {}
@@ -146,7 +160,7 @@ class Holding:
         acted: dict[str, float] = {}
         points = neutral + follow(delta)
         flat_p = points.reshape(-1)
-        vals = flat_p[self.slots].tolist()
+        vals = flat_p.take(self.slots).tolist()
         moved = self._run(feature_ops, vals, scale, clear, base, acted)
         if moved:
             # The attachments, for the few points the relations moved (cheaper than follow()).
@@ -156,9 +170,10 @@ class Holding:
                 acc[f] = acc.get(f, 0.0) + d
                 for k, w in self._attached.get(f, ()):
                     acc[k] = acc.get(k, 0.0) + w * d
-            flat_p[list(acc)] += list(acc.values())
+            for k, d in acc.items():  # a few points: scalar adds beat lists made into arrays
+                flat_p[k] += d
         if wrinkle_ops:
-            vals = flat_p[self.slots].tolist()
+            vals = flat_p.take(self.slots).tolist()
             self._apply(self._run(wrinkle_ops, vals, scale, clear, base, acted), vals, flat_p)
         return points, acted
 
@@ -168,20 +183,35 @@ class Holding:
                   ({*r.moved(), *(p for p, _ in r.follow)}) & outline]
         self._outline_ops = tuple(self.ops[k] for k in moving)
         self.outline_reads = frozenset(p for k in moving for p in self.relations[k].points()) | outline
+        # The few slots those ops read or move (and the points attached to them): all hold_outline gathers.
+        touched = {j for op in self._outline_ops for j in _op_slots(op)}
+        touched |= {k for j in touched for k, _ in self._deps.get(j, ())}
+        self._outline_slots = tuple(sorted(touched))
+        self._outline_flat = self.slots[list(self._outline_slots)]
 
     def hold_outline(self, neutral: np.ndarray, delta: np.ndarray) -> dict[str, float]:
         """Only the relations that move the head outline (the chin's), on neutral + delta (delta takes
         their movements in place): what framing a prototype needs. The lip relations above them move a
         prototype's lower lip by a fraction of a millimetre at most, so they are left out here."""
-        scale, clear, base_arr, base = self._neutral(neutral)
-        flat_d = delta.reshape(-1)
-        vals = (base_arr + flat_d[self.slots]).tolist()
-        acted: dict[str, float] = {}
-        self._apply(self._run(self._outline_ops, vals, scale, clear, base, acted), vals, flat_d)
-        return acted
+        return self.hold_outlines(neutral, delta[None])[0]
 
-    def _neutral(self, neutral: np.ndarray) -> tuple[list[float], list[float], np.ndarray, list[float]]:
-        """Per op its scale S and its clear distance (gap + soft) * S; the slots' neutral values.
+    def hold_outlines(self, neutral: np.ndarray, deltas: np.ndarray) -> list[dict[str, float]]:
+        """`hold_outline` on each of a stack of deltas (k, P, 2), C-contiguous (each takes its
+        movements in place): framing holds every prototype of an identity, its slots read in one call."""
+        scale, clear, base_arr, base = self._neutral(neutral)
+        flat, at = deltas.reshape(len(deltas), -1), self._outline_flat
+        out = []
+        # The ops read and move slots by number: a dict of the few they touch serves as the list of all.
+        for row, flat_d in zip((neutral.reshape(-1).take(at) + flat.take(at, axis=1)).tolist(), flat):
+            vals = dict(zip(self._outline_slots, row))
+            acted: dict[str, float] = {}
+            self._apply(self._run(self._outline_ops, vals, scale, clear, base, acted), vals, flat_d)
+            out.append(acted)
+        return out
+
+    def _neutral(self, neutral: np.ndarray) -> tuple[list[float], list[float], np.ndarray, dict[int, float]]:
+        """Per op its scale S and its clear distance (gap + soft) * S; the slots' neutral values (all,
+        and those the ops read by slot).
 
         They depend on the identity alone: a game shows one character's many expressions, so the
         last few hundred identities' values are kept, keyed by their (read-only, cached) neutral
@@ -191,9 +221,10 @@ class Holding:
         if hit is not None and hit[0] is neutral:
             return hit[1]
         flat_n = neutral.reshape(-1)
-        scale = np.abs(flat_n[self.span_a] - flat_n[self.span_b])
-        base_arr = flat_n[self.slots]
-        out = (scale.tolist(), (scale * self.clear).tolist(), base_arr, base_arr.tolist())
+        scale = np.abs(flat_n.take(self.span_a) - flat_n.take(self.span_b))
+        base_arr = flat_n.take(self.slots)
+        base = dict(zip(self._base_slots, base_arr.take(self._base_slots).tolist()))
+        out = (scale.tolist(), (scale * self.clear).tolist(), base_arr, base)
         if not neutral.flags.writeable:
             if len(self._by_neutral) >= 512:
                 self._by_neutral.pop(next(iter(self._by_neutral)))
@@ -206,7 +237,7 @@ class Holding:
             target[slots[j]] += d
 
     def _run(self, ops: tuple[tuple, ...], vals: list[float], scale: list[float], clear: list[float],
-             base: list[float], acted: dict[str, float]) -> dict[int, float]:
+             base: dict[int, float], acted: dict[str, float]) -> dict[int, float]:
         """Resolve the ops in order on `vals`; slot -> the movement the relations gave it.
 
         A moved point's dependents (points attached to it, attachments.csv) move with it in

@@ -23,9 +23,19 @@ import numpy as np
 from app.errors import InputError
 
 SEED_MAX = 2**63 - 1
-_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
-_M1 = np.uint64(0xBF58476D1CE4E5B9)
-_M2 = np.uint64(0x94D049BB133111EB)
+
+
+def _constant(value: int) -> np.ndarray:
+    """A uint64 constant as a read-only 0-d array: an array operand costs a ufunc less than a
+    NumPy scalar, which is converted on every call (a face's uniforms take two dozen calls)."""
+    out = np.array(value, dtype=np.uint64)
+    out.setflags(write=False)
+    return out
+
+
+_GOLDEN = _constant(0x9E3779B97F4A7C15)
+_M1 = _constant(0xBF58476D1CE4E5B9)
+_M2 = _constant(0x94D049BB133111EB)
 
 
 class SeedError(InputError):
@@ -34,6 +44,8 @@ class SeedError(InputError):
 
 def normalize_seed(seed: int | str) -> int:
     """An integer seed as given, or a string hashed (SHA-256, first 63 bits) into one."""
+    if type(seed) is int and 0 <= seed <= SEED_MAX:  # the common case, before the ABC checks
+        return seed
     if isinstance(seed, bool):
         raise SeedError(f"seed must be an integer 0..{SEED_MAX} or a string, not a boolean")
     if isinstance(seed, numbers.Integral):
@@ -60,7 +72,7 @@ def stream_keys(names: list[str] | tuple[str, ...]) -> np.ndarray:
     return np.array([stream_key(n) for n in names], dtype=np.uint64)
 
 
-_SHIFTS = tuple(np.uint64(k) for k in (30, 27, 31, 11))
+_SHIFTS = tuple(_constant(k) for k in (30, 27, 31, 11))
 
 
 def _splitmix64(z: np.ndarray, scratch: np.ndarray) -> np.ndarray:
@@ -99,17 +111,19 @@ def _to_unit(bits: np.ndarray, scratch: np.ndarray) -> np.ndarray:
 class Streams:
     """The named random streams of one face."""
 
-    __slots__ = ("_seed_mix", "seed")
+    __slots__ = ("_mix", "seed")
 
     def __init__(self, seed: int | str) -> None:
         # A normalized seed (what IdentitySpec holds) is taken as it is, so that a request
         # normalizes its seed once; anything else goes through normalize_seed.
         self.seed = seed if type(seed) is int and 0 <= seed <= SEED_MAX else normalize_seed(seed)
-        self._seed_mix = np.uint64(_splitmix64_int(self.seed))
+        # The seed mixed once, XORed into every stream key: a Python int, which a uint64 array
+        # takes as an operand of its own type (NEP 50) and the scalar paths use as it is.
+        self._mix = _splitmix64_int(self.seed)
 
     def uniforms_for_keys(self, keys: np.ndarray, index: int = 0) -> np.ndarray:
         """The `index`-th uniform in (0, 1) of each stream whose key is given (vectorized)."""
-        z = keys ^ self._seed_mix
+        z = keys ^ self._mix
         scratch = np.empty_like(z)
         _splitmix64(z, scratch)
         if index:
@@ -118,7 +132,7 @@ class Streams:
 
     def uniforms(self, name: str, count: int) -> np.ndarray:
         """The first `count` uniforms of one stream."""
-        z = np.full(count, stream_key(name) ^ int(self._seed_mix), dtype=np.uint64)
+        z = np.full(count, stream_key(name) ^ self._mix, dtype=np.uint64)
         scratch = np.empty_like(z)
         _splitmix64(z, scratch)
         z += np.arange(count, dtype=np.uint64) * _GOLDEN
@@ -126,7 +140,7 @@ class Streams:
 
     def uniform(self, name: str, index: int = 0) -> float:
         """One uniform in (0, 1) from the named stream (equal to `uniforms_for_keys`)."""
-        z = _splitmix64_int(stream_key(name) ^ int(self._seed_mix))
+        z = _splitmix64_int(stream_key(name) ^ self._mix)
         z = _splitmix64_int((z + index * 0x9E3779B97F4A7C15) & 0xFFFFFFFFFFFFFFFF)
         return ((z >> 11) + 0.5) * (1.0 / 9007199254740992.0)
 
