@@ -148,14 +148,18 @@ def _stack(tmp_path_factory) -> Stack:
     return Stack(folder, free_port(), {name: free_port() for name in INSTANCES})
 
 
-@pytest.fixture(scope="module")
-def stack(tmp_path_factory):
+def _running(tmp_path_factory):
     s = _stack(tmp_path_factory)
     try:
         s.start()
         yield s
     finally:
         s.stop()
+
+
+@pytest.fixture(scope="module")
+def stack(tmp_path_factory):
+    yield from _running(tmp_path_factory)
 
 
 def get(url: str, headers: dict[str, str] | None = None) -> tuple[int, dict[str, str], bytes]:
@@ -301,12 +305,8 @@ def test_limits_and_problems_pass_through_and_are_not_cached(stack: Stack, path:
 
 @pytest.fixture
 def fresh_stack(tmp_path_factory):
-    s = _stack(tmp_path_factory)
-    try:
-        s.start()
-        yield s
-    finally:
-        s.stop()
+    """A stack of its own, for a test that kills one of its instances."""
+    yield from _running(tmp_path_factory)
 
 
 @pytest.mark.slow

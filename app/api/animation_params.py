@@ -21,7 +21,7 @@ from collections.abc import Callable, Mapping
 from functools import cache
 from typing import Any, TypeVar
 
-from app.api.face_params import DRAWING, IDENTITY, face_from_pairs, face_params, transition_params
+from app.api.face_params import DRAWING, IDENTITY, build_part, face_from_pairs, face_params, transition_params
 from app.api.problems import Issue, Problem, issue_of, shown
 from app.api.query import (
     Param,
@@ -138,26 +138,14 @@ class _Found:
         return None
 
     def part(self, make: Callable[..., T], values: Mapping[str, Any], dependent: tuple[str, ...] = ()) -> T | None:
-        """`make(**values)`; when it refuses a value, each other value is tried on its own too
-        (except `dependent` ones, which mean nothing alone: a hold is a hold of its duration), so
-        that every bad value is reported, as the face parser does for its parts."""
+        """`make(**values)`, every bad value reported as the face parser does (`build_part`; a hold
+        is `dependent`: a hold of its duration); a series error or a cost over a limit is kept as
+        `over`, the request's one answer."""
         try:
-            return make(**values)
+            return build_part(make, values, self.issues, dependent, passing=(SeriesError, TooMuchWork))
         except (SeriesError, TooMuchWork) as exc:
             self.over = self.over or exc
             return None
-        except InputError as exc:
-            found = [exc]
-        for name, value in values.items():
-            if name != found[0].field and name not in dependent:
-                try:
-                    make(**{name: value})
-                except (SeriesError, TooMuchWork):
-                    pass  # over a limit only with the defaults of the others: not this value's fault
-                except InputError as exc:
-                    found.append(exc)
-        self.issues.extend(issue_of(exc) for exc in found)
-        return None
 
     def face(self, pairs: list[tuple[str, str]]) -> FaceRequest | None:
         try:

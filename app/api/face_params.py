@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from functools import cache
-from typing import Any
+from typing import Any, TypeVar
 
 from app.api.problems import Issue, issue_of, shown
 from app.api.query import (
@@ -50,6 +50,8 @@ from app.request import DEFAULT_STEPS, FORMATS, STEPS_RANGE, FaceRequest, Transi
 IDENTITY = ("seed", "population", "asymmetry", "age")
 EXPRESSION = ("emotion", "intensity", "variant", "blend", "aus", "ruleset")
 DRAWING = ("size", "stroke", "background", "line_width", "padding", "crop")
+
+T = TypeVar("T")
 
 
 def _emotion_allowed() -> str:
@@ -142,28 +144,38 @@ def transition_params() -> dict[str, Param]:
     return _table([*own, *_identity_params(), *_drawing_params()])
 
 
-def _part(make: Callable[..., Any], names: tuple[str, ...], given: Mapping[str, Any], issues: list[Issue],
-          dependent: tuple[str, ...] = ()) -> Any:
-    """One part of the request from the given values (its constructor fills in the rest), or None
-    with the part's problems added to `issues`.
+def build_part(make: Callable[..., T], values: Mapping[str, Any], issues: list[Issue],
+               dependent: tuple[str, ...] = (), passing: tuple[type[InputError], ...] = ()) -> T | None:
+    """`make(**values)`, or None with the part's problems added to `issues`.
 
     The constructor stops at the first bad value; to report every bad value of the part, each
     other value is then tried on its own (except `dependent` ones, which mean nothing alone:
-    a variant is a variant of its emotion). Only a failing request pays for that.
+    a variant is a variant of its emotion). Only a failing request pays for that. Errors of the
+    `passing` kinds are the caller's to handle: raised from the whole call, and ignored from a
+    value tried alone (over a limit only with the others' defaults is not that value's fault).
     """
-    values = {n: given[n] for n in names if n in given}
     try:
         return make(**values)
+    except passing:
+        raise
     except InputError as exc:
         found = [exc]
     for name, value in values.items():
         if name != found[0].field and name not in dependent:
             try:
                 make(**{name: value})
+            except passing:
+                pass
             except InputError as exc:
                 found.append(exc)
     issues.extend(issue_of(exc) for exc in found)
     return None
+
+
+def _part(make: Callable[..., Any], names: tuple[str, ...], given: Mapping[str, Any], issues: list[Issue],
+          dependent: tuple[str, ...] = ()) -> Any:
+    """One part of the request from the given values (its constructor fills in the rest)."""
+    return build_part(make, {n: given[n] for n in names if n in given}, issues, dependent)
 
 
 def _is_neutral(text: str) -> bool:

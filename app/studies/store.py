@@ -147,14 +147,18 @@ class Store:
             connection.execute(insert(studies).values(values))
         return self.study(study_id), token
 
-    def study(self, study_id: str) -> Study:
+    def _row(self, study_id: str) -> Any:
+        """The study's row, or UnknownStudy (for an id that cannot be one, without asking)."""
         if not valid_study_id(study_id):
             raise UnknownStudy()
         with self.engine.connect() as connection:
             row = connection.execute(select(studies).where(studies.c.id == study_id)).first()
         if row is None:
             raise UnknownStudy()
-        return _study(row)
+        return row
+
+    def study(self, study_id: str) -> Study:
+        return _study(self._row(study_id))
 
     def settings(self, study_id: str) -> StudySettings:
         """A study's settings, read from the database once per process (a bounded cache)."""
@@ -170,12 +174,7 @@ class Store:
 
     def admin_study(self, study_id: str, token: str | None) -> Study:
         """The study, if `token` is its admin token."""
-        if not valid_study_id(study_id):
-            raise UnknownStudy()
-        with self.engine.connect() as connection:
-            row = connection.execute(select(studies).where(studies.c.id == study_id)).first()
-        if row is None:
-            raise UnknownStudy()
+        row = self._row(study_id)
         if token is None or not same_hash(row.admin_token_hash, token_hash(token)):
             raise NotAuthorized("this study's admin pages need its admin token (Authorization: Bearer ...)",
                                 allowed="the admin token given when the study was created")
