@@ -24,6 +24,7 @@ from starlette.responses import Response
 
 from app.api.animation_params import parse_animation, parse_series_animation
 from app.api.cache import Body, ByteLRU
+from app.api.plain_routes import route
 from app.api.responses import IMMUTABLE, NO_STORE, not_modified, not_modified_response, send
 from app.motion.compose import Animation, Cancelled, compose
 from app.motion.request import AnimationRequest, SeriesMotion
@@ -116,6 +117,6 @@ def add_animation_routes(app: FastAPI, cache: ByteLRU) -> None:
         return Response(drawn.content, media_type=drawn.media_type, headers=headers)
 
     # One route for both methods, so that a 405 names all of them in Allow.
-    @app.api_route(PATH, methods=["GET", "HEAD", "POST"], include_in_schema=False)
+    @route(app, PATH, ("GET", "HEAD", "POST"))
     async def animations(request: Request) -> Response:
         return await (series_animation(request) if request.method == "POST" else animation(request))

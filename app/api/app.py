@@ -38,6 +38,7 @@ from app.stimuli import Tokens
 from app.studies import studies_router
 from app.web import install as install_web
 
+TELEMETRY_OFF = {"tracing": False, "metrics": False, "logs": False, "operation_spans": False}
 IDENTITY_BYTES = 6 * 1024  # an identity and its frame in memory (measured: about 5 kB)
 
 
@@ -61,8 +62,11 @@ def create_app(config: Settings | None = None) -> FastAPI:
     service.cache = observe.ObservedLRU(service.cache.max_bytes)  # notes hits and misses for the log
     metrics = Metrics()
     service.on_render = metrics.rendered
+    # /docs is served offline by app.web. FastAPI's own OpenTelemetry instrumentation is off: the
+    # service reports through Prometheus (app.api.metrics) and JSON logs (app.api.observe), and
+    # the instrumentation's per-request checks cost about a tenth of a cached face's answer.
     app = FastAPI(title="facestim", version=__version__, docs_url=None, redoc_url=None,
-                  openapi_url="/openapi.json")  # /docs is served offline by app.web
+                  openapi_url="/openapi.json", telemetry=TELEMETRY_OFF)
     app.openapi = document  # type: ignore[method-assign]
     # Starlette would answer /v1/faces/ with a redirect whose Location it builds from the Host
     # header, which a client controls; a path that does not exist is a 404 problem instead.

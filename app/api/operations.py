@@ -19,6 +19,7 @@ from starlette.responses import Response
 
 from app import __version__
 from app.api.metrics import CONTENT_TYPE, Metrics
+from app.api.plain_routes import route
 from app.api.problems import Issue, bad_request
 from app.api.responses import JSON, NO_STORE
 from app.manifest import deterministic_json
@@ -80,12 +81,12 @@ def _no_query(request: Request) -> None:
 def add_operation_routes(app: FastAPI, metrics: Metrics) -> None:
     version_body = deterministic_json(version_document())
 
-    @app.api_route("/metrics", methods=["GET", "HEAD"], include_in_schema=False)
+    @route(app, "/metrics")
     async def metrics_route(request: Request) -> Response:
         _no_query(request)
         return Response(metrics.exposition(), media_type=CONTENT_TYPE, headers={"Cache-Control": NO_STORE})
 
-    @app.api_route("/version", methods=["GET", "HEAD"], include_in_schema=False)
+    @route(app, "/version")
     async def version_route(request: Request) -> Response:
         _no_query(request)
         return Response(version_body, media_type=JSON, headers={"Cache-Control": NO_STORE})

@@ -6,7 +6,7 @@ Every GET route also answers HEAD. Domain errors raised below are answered as pr
 
 from __future__ import annotations
 
-from collections.abc import Awaitable, Callable
+from collections.abc import Callable
 
 import anyio
 import anyio.to_thread
@@ -19,6 +19,7 @@ from app.api.endpoints import Service, Stream, document, health
 from app.api.face_params import parse_face, parse_transition
 from app.api.form_params import analysis_query, analysis_request, form_spec, forms_query
 from app.api.openapi import yaml_text
+from app.api.plain_routes import Handler, add_route, route
 from app.api.problems import Issue, Problem, bad_request, problem_response
 from app.api.public_url import public_root
 from app.api.responses import (
@@ -36,8 +37,7 @@ from app.config import Settings
 from app.model_docs import DOCUMENTS
 from app.readiness import ModelNotReady, check_model
 
-Handler = Callable[[Request], Awaitable[Response]]
-GET = ["GET", "HEAD"]
+POST = ("POST",)
 FACE_SUFFIXES = (None, "svg", "png", "json")
 
 
@@ -108,26 +108,26 @@ def add_routes(app: FastAPI, service: Service, config: Settings) -> None:
         for suffix in FACE_SUFFIXES:
             path = f"{'/v1' if versioned else ''}/faces{'.' + suffix if suffix else ''}"
             handler = _face_handler(service, suffix, IMMUTABLE if versioned else unversioned, slots)
-            app.add_api_route(path, handler, methods=GET, include_in_schema=False)
+            add_route(app, path, handler)
     for name in DOCUMENTS:
-        app.add_api_route(f"/v1/{name}", _document_handler(name), methods=GET, include_in_schema=False)
+        add_route(app, f"/v1/{name}", _document_handler(name))
 
-    @app.api_route("/v1/stimuli/{name}", methods=GET, include_in_schema=False)
-    async def stimuli(request: Request, name: str) -> Response:
+    @route(app, "/v1/stimuli/{name}")
+    async def stimuli(request: Request) -> Response:
         _no_query(request)
-        token, _, suffix = name.rpartition(".")
+        token, _, suffix = request.path_params["name"].rpartition(".")
         return send(request, await slots.run(service.stimulus, token, suffix), IMMUTABLE)
 
-    @app.api_route("/v1/transitions", methods=GET, include_in_schema=False)
+    @route(app, "/v1/transitions")
     async def transitions(request: Request) -> Response:
         return send(request, service.transition(parse_transition(request.scope["query_string"])), IMMUTABLE)
 
-    @app.api_route("/healthz", methods=GET, include_in_schema=False)
+    @route(app, "/healthz")
     async def healthz(request: Request) -> Response:
         """Alive: the process answers."""
         return Response(health().content, media_type=JSON, headers={"Cache-Control": NO_STORE})
 
-    @app.api_route("/readyz", methods=GET, include_in_schema=False)
+    @route(app, "/readyz")
     async def readyz(request: Request) -> Response:
         """Ready: every data file loaded and checked, and a face drawn in every format."""
         try:
@@ -136,19 +136,19 @@ def add_routes(app: FastAPI, service: Service, config: Settings) -> None:
             return problem_response(Problem(503, "not-ready", "Not ready", detail=str(exc)), request.url.path)
         return Response(b'{"status":"ready"}', media_type=JSON, headers={"Cache-Control": NO_STORE})
 
-    @app.api_route("/openapi.yaml", methods=GET, include_in_schema=False)
+    @route(app, "/openapi.yaml")
     async def openapi_yaml(request: Request) -> Response:
         _no_query(request)
         return Response(yaml_text(), media_type=YAML, headers={"Cache-Control": DOCUMENT})
 
-    @app.post("/v1/forms", include_in_schema=False)
+    @route(app, "/v1/forms", POST)
     async def forms(request: Request) -> Response:
         query = forms_query(request.scope["query_string"])
         spec = form_spec(await request.body())
         root = public_root(request, config.public_url, config.trust_proxy)
         return _download(await run_in_threadpool(service.forms, spec, query, root))
 
-    @app.post("/v1/analysis", include_in_schema=False)
+    @route(app, "/v1/analysis", POST)
     async def analysis(request: Request) -> Response:
         query = analysis_query(request.scope["query_string"])
         body = analysis_request(await request.body())

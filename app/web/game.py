@@ -37,6 +37,7 @@ from pydantic import BaseModel, ConfigDict, Field, StrictInt, StrictStr, model_v
 from starlette.responses import Response
 
 from app.api.json_body import read_model
+from app.api.plain_routes import route
 from app.api.problems import Issue, Problem, issue_of
 from app.errors import InputError
 from app.forms.vocabulary import ANSWER_CHOICES, NEUTRAL, normalize_answer
@@ -197,10 +198,10 @@ class Game:
 
 def add_game_routes(app: FastAPI, game: Game, face_from_query: Callable[[str], Any]) -> None:
     # Documented by hand (app.web.game_schema), like every route of the service.
-    @app.post("/v1/game/rounds", include_in_schema=False)
+    @route(app, "/v1/game/rounds", ("POST",))
     async def rounds(request: Request) -> Response:
         return _json(game.rounds(_parse(RoundsRequest, await request.body(), "{}")))
 
-    @app.post("/v1/game/answers", include_in_schema=False)
+    @route(app, "/v1/game/answers", ("POST",))
     async def answers(request: Request) -> Response:
         return _json(game.answer(_parse(AnswerRequest, await request.body(), None), face_from_query))

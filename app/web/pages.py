@@ -21,6 +21,8 @@ from starlette.responses import Response
 from starlette.staticfiles import StaticFiles
 from starlette.types import Scope
 
+from app.api.plain_routes import add_route
+
 HERE = Path(__file__).resolve().parent
 STATIC = HERE / "static"
 VENDOR = HERE / "vendor"
@@ -58,6 +60,6 @@ def _page_handler(name: str):
 
 def add_pages(app: FastAPI) -> None:
     for path, name in PAGES.items():
-        app.add_api_route(path, _page_handler(name), methods=["GET", "HEAD"], include_in_schema=False)
+        add_route(app, path, _page_handler(name))
     app.mount("/static", Assets(directory=STATIC), name="static")
     app.mount("/vendor", Assets(directory=VENDOR), name="vendor")
