@@ -27,9 +27,12 @@ KEY_LENGTH = 32  # hex characters: 128 bits
 BYTE_SHAPING = ("numpy", "scipy", "skia-python", "pillow")
 
 
+_CANONICAL = json.JSONEncoder(sort_keys=True, separators=(",", ":"), ensure_ascii=False)
+
+
 def canonical_json(value: Any) -> str:
     """One text per value: sorted keys, no whitespace, UTF-8 kept."""
-    return json.dumps(value, sort_keys=True, separators=(",", ":"), ensure_ascii=False)
+    return _CANONICAL.encode(value)
 
 
 def _data_hash() -> str:
@@ -76,7 +79,9 @@ def model_key() -> str:
 
 def make_key(kind: str, canonical: dict[str, Any]) -> str:
     """The key (and strong ETag value) of a canonical request of one kind ("face", ...)."""
-    payload = canonical_json({"kind": kind, "params": canonical, "versions": _version_token()})
+    # canonical_json({"kind": kind, "params": canonical, "versions": token}), the keys in their
+    # sorted order, without encoding the two fixed strings again for every request.
+    payload = f'{{"kind":{canonical_json(kind)},"params":{canonical_json(canonical)},"versions":"{_version_token()}"}}'
     return hashlib.sha256(payload.encode("utf-8")).hexdigest()[:KEY_LENGTH]
 
 

@@ -2,13 +2,20 @@
 
 from __future__ import annotations
 
+import hashlib
+import json
+from urllib.parse import urlencode
+
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from app.api.face_params import face_params, parse_face, parse_transition, transition_params
 from app.api.problems import Problem
 from app.errors import InputError
 from app.grammar.seeding import SEED_MAX, normalize_seed
 from app.request import FaceRequest
+from app.versions import model_key
 
 face_from_query = parse_face
 
@@ -240,3 +247,34 @@ def test_age_is_folded_into_the_population() -> None:
     ("population=martians:50,naw-18-25:50", "population")])
 def test_population_and_age_problems_name_their_parameter(query: str, parameter: str) -> None:
     assert parameter in {i.parameter for i in problem(query).issues}
+
+
+@pytest.mark.parametrize("query", ["emotion=fear&intensity=40", "stroke=navy&padding=0.1", "",
+                                   "aus=4:60,5:E&background=transparent"])
+def test_requests_naming_the_same_expression_and_drawing_share_those_parts(query: str) -> None:
+    first, second = face_from_query(f"{query}&seed=1"), face_from_query(f"{query}&seed=2")
+    assert first.expression is second.expression and first.drawing is second.drawing
+    assert first.identity != second.identity
+
+
+@pytest.mark.parametrize(("good", "bad", "named"), [
+    ("emotion=fear&intensity=40", "emotion=fear&intensity=400", {"intensity"}),
+    ("stroke=navy&padding=0.1", "stroke=nope&padding=0.9", {"stroke", "padding"}),
+    ("line_width=2", "line_width=2&size=1", {"size"}),
+])
+def test_a_shared_part_still_reports_every_bad_value(good: str, bad: str, named: set[str]) -> None:
+    face_from_query(good)  # its parts are now shared
+    assert {i.parameter for i in problem(bad).issues} == named
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.dictionaries(st.sampled_from(["emotion", "intensity", "seed", "stroke", "population", "asymmetry"]),
+                       st.sampled_from(["fear", "50", "33.33", "7", "é", "x\"y", "navy", "kenyan-18-30", "0.5"])))
+def test_the_key_is_sha256_of_the_canonical_json(values: dict[str, str]) -> None:
+    try:
+        request = face_from_query(urlencode(values))
+    except Problem:
+        return
+    payload = json.dumps({"kind": "face", "params": request.canonical, "versions": model_key()},
+                         sort_keys=True, separators=(",", ":"), ensure_ascii=False)
+    assert request.key == hashlib.sha256(payload.encode()).hexdigest()[:32]

@@ -28,6 +28,7 @@ import glob
 import os
 import shutil
 from pathlib import Path
+from typing import Any
 
 from prometheus_client import (
     CollectorRegistry,
@@ -111,6 +112,7 @@ class Metrics:
                                          registry=r, multiprocess_mode="livesum") for name in CACHE_GAUGES}
         self._seen = dict.fromkeys(CACHE_COUNTERS, 0)
         self._children: dict[tuple[str, str, int], tuple] = {}
+        self._renders: dict[str, Any] = {}
         if self.shared:
             forget_dead_workers(os.environ[MULTIPROC_ENV])
         else:
@@ -126,7 +128,10 @@ class Metrics:
         children[1].observe(seconds)
 
     def rendered(self, fmt: str) -> None:
-        self.renders.labels(fmt).inc()
+        counter = self._renders.get(fmt)
+        if counter is None:
+            counter = self._renders[fmt] = self.renders.labels(fmt)
+        counter.inc()
 
     def sync_cache(self, stats: dict[str, int]) -> None:
         """Carry the cache's own counts (ByteLRU.stats()) over: counters by their growth, gauges as they are."""
