@@ -1,8 +1,11 @@
-"""The service's routes as plain Starlette routes.
+"""The service's routes as plain Starlette routes: faces, stimuli, documents, animations,
+operations, pages and the game (app.api, app.web).
 
-Every handler of the service takes the request alone and parses it itself (app.api.*_params):
-none uses FastAPI's dependency injection, body models or response validation, which the
-service documents by hand (app.api.openapi). A FastAPI route still runs that machinery on
+Their handlers take the request alone and parse it themselves (app.api.*_params): none uses
+FastAPI's dependency injection, body models or response validation, which the service
+documents by hand (app.api.openapi). (The studies API, app.studies, keeps FastAPI's routes:
+its handlers take the study's id as a parameter, and they serve people at a form's pace, not
+load.) A FastAPI route still runs that machinery on
 every request - solving an empty set of dependencies inside an exit stack: in a bare app a
 fixed body costs 60-64 us from a FastAPI route and 26-28 us from a plain one (`python
 scripts/bench_asgi.py`), and the service's /healthz went from about 110 to 65 us.
