@@ -21,6 +21,7 @@ Every drawn value is the inverse-CDF image of one uniform from the stream named
 from __future__ import annotations
 
 import math
+from math import erf
 import operator
 from dataclasses import dataclass
 from statistics import NormalDist
@@ -33,6 +34,7 @@ from app.grammar.norms import Anthropometry, Measurement, Norm
 from app.grammar.seeding import Streams, stream_keys
 
 _STD = NormalDist()
+_SQRT2 = math.sqrt(2.0)  # as NormalDist.cdf divides by it
 INF = math.inf
 
 
@@ -169,17 +171,21 @@ class MeasurementSampler:
         independent = self._ind_mean + self._ind_sd * ndtri(self._ind_cdf_lo + u.take(self._ind_u) * self._ind_cdf_span)
         # The relations and the derived values are a few dozen scalars: Python floats do the same
         # IEEE arithmetic as NumPy's scalars, without a NumPy call per element.
-        v, uu = [0.0] * len(self.names), u.tolist()
+        v, uu, inv_cdf = [0.0] * len(self.names), u.tolist(), _STD.inv_cdf
         for i, value in zip(self._ind_out_list, independent.tolist()):
             v[i] = value
         for out, mean, sd, a, b, pos, steps in self._root_steps:
-            v[out] = mean + sd * _STD.inv_cdf(a + uu[pos] * (b - a))
+            v[out] = mean + sd * inv_cdf(a + uu[pos] * (b - a))
             # Each split, as `_split_batch` resolves it, with Python floats.
             for total_i, part, remainder, c_part, c_rem, plo, phi, rlo, rhi, p_mean, p_sd, p_pos in steps:
                 total = v[total_i]
                 lo = max(plo, (total - c_rem * rhi) / c_part)
                 hi = min(phi, (total - c_rem * rlo) / c_part)
-                v[part] = _truncnorm(uu[p_pos], p_mean, p_sd, lo, hi)
+                # `_truncnorm` written out, NormalDist.cdf's own expression included (the standard
+                # normal's mean 0 and SD 1 change nothing in it): no call per bound.
+                p_lo = 0.5 * (1.0 + erf((lo - p_mean) / p_sd / _SQRT2))
+                p_hi = 0.5 * (1.0 + erf((hi - p_mean) / p_sd / _SQRT2))
+                v[part] = p_mean + p_sd * inv_cdf(p_lo + uu[p_pos] * (p_hi - p_lo))
                 v[remainder] = (total - c_part * v[part]) / c_rem
         get = v.__getitem__
         for out, idx, coef, const in self._derived_terms:

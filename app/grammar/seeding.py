@@ -101,9 +101,9 @@ def _splitmix64_int(z: int) -> int:
 
 
 def _to_unit(bits: np.ndarray, scratch: np.ndarray) -> np.ndarray:
-    # 53 high bits -> [0, 1); +0.5 ulp keeps values strictly inside (0, 1) for inverse CDFs.
-    unit = np.right_shift(bits, _SHIFTS[3], out=scratch).astype(np.float64)
-    unit += 0.5
+    # 53 high bits -> [0, 1); +0.5 ulp keeps values strictly inside (0, 1) for inverse CDFs. The
+    # add converts the integers to float64 itself (exactly: they are below 2^53), one call for two.
+    unit = np.add(np.right_shift(bits, _SHIFTS[3], out=scratch), 0.5)
     unit *= 1.0 / 9007199254740992.0
     return unit
 
