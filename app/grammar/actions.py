@@ -105,28 +105,43 @@ class RuleSet:
         """Indices of the points some acting rule moves for this vector."""
         return np.unique(self._target[self.unit_intensities(vector)[self._unit] > 0.0])
 
-    def displacer(self, levels: np.ndarray,
-                  points: np.ndarray | None = None) -> Callable[[np.ndarray], np.ndarray]:
+    def displacer(self, levels: np.ndarray, points: np.ndarray | None = None,
+                  coords: np.ndarray | None = None) -> Callable[[np.ndarray], np.ndarray]:
         """`displacement` for k fixed unit-intensity rows, as a function of the neutral face giving
-        (k, P, 2); with `points` (indices) only those points move, at the cost of their rules alone.
-        What depends on the rows alone is computed here, once: an expression reuses it for every
-        face it moves, framing for every identity."""
-        rows = slice(None) if points is None else np.flatnonzero(np.isin(self._target, points))
+        (k, P, 2); with `points` (indices) only those points move, at the cost of their rules alone;
+        with `coords` (distinct flat coordinates, 2 * point + axis) it gives (k, len(coords)), the
+        movement of those coordinates alone, in that order. What depends on the rows alone is
+        computed here, once: an expression reuses it for every face it moves, framing for every
+        identity."""
+        size = 2 * len(point_index())
+        if coords is not None:
+            column = np.full(size, -1, dtype=np.intp)
+            column[coords] = np.arange(len(coords))
+            rows = np.flatnonzero(column[self._flat] >= 0)
+        else:
+            rows = slice(None) if points is None else np.flatnonzero(np.isin(self._target, points))
         weight = self._weights(levels[:, self._unit[rows]], rows)  # (k, rules)
         # A rule that does not act adds 0 to its coordinate: bincount adds from 0, so leaving it
-        # out changes no sum, and an expression's few acting rules are all that is computed.
+        # out changes no sum, and an expression's few acting rules are all that is computed. A
+        # coordinate's rules keep their order in any layout, so its sum is the same in each.
         k_of, rule_of = np.nonzero(weight)
-        acting = rule_of if points is None else rows[rule_of]
+        acting = rule_of if isinstance(rows, slice) else rows[rule_of]
         w = weight[k_of, rule_of]
         a = 2 * self._span_a[acting] + self._span_axis[acting]
         b = 2 * self._span_b[acting] + self._span_axis[acting]
-        k, size = len(levels), 2 * len(point_index())
-        where = self._flat[acting] + size * k_of
+        k = len(levels)
+        if coords is not None:
+            size = len(coords)
+            where = column[self._flat[acting]] + size * k_of
+            shape: tuple[int, ...] = (k, size)
+        else:
+            where = self._flat[acting] + size * k_of
+            shape = (k, size // 2, 2)
 
         def displace(neutral: np.ndarray) -> np.ndarray:
             flat = neutral.reshape(-1)
             span = np.abs(flat.take(a) - flat.take(b))
-            return np.bincount(where, weights=w * span, minlength=k * size).reshape(k, *neutral.shape)
+            return np.bincount(where, weights=w * span, minlength=k * size).reshape(shape)
 
         return displace
 

@@ -158,38 +158,58 @@ def express(identity: Identity, spec: ExpressionSpec | None = None) -> Expressed
                          list(plan.applied), points, pg, curves, widths, acted)
 
 
+@dataclass(frozen=True)
+class _OutlinePlan:
+    """How framing moves a rule set's prototypes, worked out once per rule set: only the coordinates it
+    reads are moved (the head outline's, then the few others the outline's relations read), so the
+    rules' sums fill a few dozen columns where the whole face has several hundred."""
+
+    displace: Callable[[np.ndarray], np.ndarray]  # neutral (P, 2) -> (k, columns) movements
+    outline: int  # the first `outline` columns are the head outline's points, x and y, in curve order
+    held: np.ndarray  # the column of each coordinate the outline's relations read (Holding.outline_coordinates)
+
+
 @lru_cache(maxsize=8)
-def _outline_prototypes(ruleset_id: str) -> Callable[[np.ndarray], np.ndarray] | None:
-    """The displacement (k, P, 2) of the rule set's prototypes (at full intensity) whose rules can move
-    the head outline - those moving its points, or the lower lip's inner line, which only the
-    jaw-opening units move and which pushes the lower lip, and so the chin, down (chin-below-lips) -
-    restricted to the points the outline's relations read, the only ones framing needs moved."""
+def _outline_plan(ruleset_id: str) -> _OutlinePlan | None:
+    """The rule set's prototypes (at full intensity) whose rules can move the head outline - those
+    moving its points, or the lower lip's inner line, which only the jaw-opening units move and which
+    pushes the lower lip, and so the chin, down (chin-below-lips) - as a plan moving only the
+    coordinates framing reads: the outline's and those its relations read."""
     rules, model = ruleset(ruleset_id), face_model()
     index = point_index()
     outline = {p for c in model.curves.values() if c.kind == "contour" for p in c.points}
-    read = np.array(sorted(index[p] for p in model.holding.outline_reads), dtype=np.intp)
     trigger = np.array(sorted(index[p] for p in outline | {"sti"}), dtype=np.intp)
     cat = emotion_catalogue()
     vectors = (cat.emotions[e].variants[v].vector for e, v in rules.prototypes.items())
     rows = [rules.unit_intensities(v) for v in vectors if np.intersect1d(rules.moved_points(v), trigger).size]
-    return rules.displacer(np.array(rows), read) if rows else None
+    if not rows:
+        return None
+    contour = model.curves["contour"].index.tolist()
+    columns = [2 * p + axis for p in contour for axis in (0, 1)]
+    columns += sorted(set(model.holding.outline_coordinates) - set(columns))
+    held = np.array([columns.index(c) for c in model.holding.outline_coordinates], dtype=np.intp)
+    return _OutlinePlan(rules.displacer(np.array(rows), coords=np.array(columns, dtype=np.intp)),
+                        2 * len(contour), held)
 
 
-def prototype_outlines(neutral: np.ndarray, rules: RuleSet) -> np.ndarray:
-    """The head outline's control points (k, n, 2) of each prototype expression that moves it, as
-    drawn: the rules, then the relations that move the outline (the jaw a dropped lip pushes down)."""
+def head_outlines(neutral: np.ndarray, rules: RuleSet) -> np.ndarray:
+    """The head outline's control points (1 + k, n, 2): the neutral face's, then each prototype
+    expression's that moves it, as drawn: the rules, then the relations that move the outline (the
+    jaw a dropped lip pushes down)."""
     model = face_model()
     contour = model.curves["contour"].index
-    displace = _outline_prototypes(rules.id)
-    if displace is None:
-        return np.zeros((0, len(contour), 2))
-    deltas = displace(neutral)
+    still = neutral.take(contour, axis=0)
+    plan = _outline_plan(rules.id)
+    if plan is None:
+        return still[None]
+    deltas = plan.displace(neutral)
     # Whether the rules moved the outline, read before the relations act: where no relation acts
     # (hold_outline reports nothing), they move nothing, so it is the same question asked after.
-    ruled = deltas.take(contour, axis=1).any(axis=(1, 2)).tolist()
-    held = model.holding.hold_outlines(neutral, deltas)
+    ruled = deltas[:, :plan.outline].any(axis=1).tolist()
+    held = model.holding.hold_outlines(neutral, deltas, plan.held)
     kept = [k for k, acted in enumerate(held) if acted or ruled[k]]
-    return neutral.take(contour, axis=0) + deltas.take(kept, axis=0).take(contour, axis=1)
+    moved = still + deltas.take(kept, axis=0)[:, :plan.outline].reshape(len(kept), len(contour), 2)
+    return np.concatenate([still[None], moved])
 
 
 def _width(curve: Curve, vector: Mapping[int, float], rules: RuleSet) -> float:

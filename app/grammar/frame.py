@@ -19,8 +19,7 @@ import numpy as np
 from app.geometry.box import Box, bounds
 from app.geometry.splines import bezier_matrix
 from app.grammar.actions import rulesets
-from app.grammar.expression import prototype_outlines
-from app.grammar.face_model import face_model
+from app.grammar.expression import head_outlines
 from app.grammar.identity import Identity, IdentitySpec, identity_of
 from app.grammar.landmarks import point_index
 from app.memo import memo
@@ -52,11 +51,10 @@ def frame_for(identity: Identity, ruleset_id: str) -> Frame:
     """The frame of any identity (a profile's mean face too), computed afresh."""
     rules = rulesets().rulesets[ruleset_id]
     neutral = identity.neutral
-    contour = face_model().curves["contour"].index
-    head = _outlines_box(np.concatenate([neutral.take(contour, axis=0)[None], prototype_outlines(neutral, rules)]))
+    head = _outlines_box(head_outlines(neutral, rules))
     index = point_index()
-    zy = abs(float(neutral[index["zy_l"], 0]))
+    zy = abs(neutral.item(index["zy_l"], 0))
     # From the hairline (the forehead lines of AU1/AU2 belong to the face) to below the chin.
-    face = Box(-zy - FACE_MARGIN_MM, float(neutral[index["tr"], 1]), zy + FACE_MARGIN_MM,
+    face = Box(-zy - FACE_MARGIN_MM, neutral.item(index["tr"], 1), zy + FACE_MARGIN_MM,
                head.y1 + 0.5 * FACE_MARGIN_MM)
     return Frame(head, face)

@@ -195,17 +195,30 @@ class Holding:
         prototype's lower lip by a fraction of a millimetre at most, so they are left out here."""
         return self.hold_outlines(neutral, delta[None])[0]
 
-    def hold_outlines(self, neutral: np.ndarray, deltas: np.ndarray) -> list[dict[str, float]]:
+    @property
+    def outline_coordinates(self) -> tuple[int, ...]:
+        """The flat coordinates (2 * point + axis) hold_outlines reads and moves, in its order."""
+        return tuple(self._outline_flat.tolist())
+
+    def hold_outlines(self, neutral: np.ndarray, deltas: np.ndarray,
+                      columns: np.ndarray | None = None) -> list[dict[str, float]]:
         """`hold_outline` on each of a stack of deltas (k, P, 2), C-contiguous (each takes its
-        movements in place): framing holds every prototype of an identity, its slots read in one call."""
+        movements in place): framing holds every prototype of an identity, its slots read in one call.
+
+        With `columns`, deltas is (k, m), some m coordinates of each: `columns` says where each of
+        `outline_coordinates` is among them (framing moves only the few coordinates it reads)."""
         scale, clear, base_arr, base = self._neutral(neutral)
-        flat, at = deltas.reshape(len(deltas), -1), self._outline_flat
+        flat = deltas.reshape(len(deltas), -1)
+        at = self._outline_flat if columns is None else columns
+        column = dict(zip(self._outline_slots, at.tolist()))
         out = []
         # The ops read and move slots by number: a dict of the few they touch serves as the list of all.
-        for row, flat_d in zip((neutral.reshape(-1).take(at) + flat.take(at, axis=1)).tolist(), flat):
+        rows = (neutral.reshape(-1).take(self._outline_flat) + flat.take(at, axis=1)).tolist()
+        for k, row in enumerate(rows):
             vals = dict(zip(self._outline_slots, row))
             acted: dict[str, float] = {}
-            self._apply(self._run(self._outline_ops, vals, scale, clear, base, acted), vals, flat_d)
+            for j, d in self._run(self._outline_ops, vals, scale, clear, base, acted).items():
+                flat[k, column[j]] += d
             out.append(acted)
         return out
 
