@@ -166,7 +166,7 @@ class _OutlinePlan:
 
     displace: Callable[[np.ndarray], np.ndarray]  # neutral (P, 2) -> (k, columns) movements
     outline: int  # the first `outline` columns are the head outline's points, x and y, in curve order
-    held: np.ndarray  # the column of each coordinate the outline's relations read (Holding.outline_coordinates)
+    held: tuple[int, ...]  # the column of each of Holding.outline_coordinates (what its relations read)
 
 
 @lru_cache(maxsize=8)
@@ -187,7 +187,7 @@ def _outline_plan(ruleset_id: str) -> _OutlinePlan | None:
     contour = model.curves["contour"].index.tolist()
     columns = [2 * p + axis for p in contour for axis in (0, 1)]
     columns += sorted(set(model.holding.outline_coordinates) - set(columns))
-    held = np.array([columns.index(c) for c in model.holding.outline_coordinates], dtype=np.intp)
+    held = tuple(columns.index(c) for c in model.holding.outline_coordinates)
     return _OutlinePlan(rules.displacer(np.array(rows), coords=np.array(columns, dtype=np.intp)),
                         2 * len(contour), held)
 
@@ -203,10 +203,11 @@ def head_outlines(neutral: np.ndarray, rules: RuleSet) -> np.ndarray:
     if plan is None:
         return still[None]
     deltas = plan.displace(neutral)
+    rows = deltas.tolist()  # a few dozen values each, read as Python floats
     # Whether the rules moved the outline, read before the relations act: where no relation acts
     # (hold_outline reports nothing), they move nothing, so it is the same question asked after.
-    ruled = deltas[:, :plan.outline].any(axis=1).tolist()
-    held = model.holding.hold_outlines(neutral, deltas, plan.held)
+    ruled = [any(row[:plan.outline]) for row in rows]
+    held = model.holding.hold_outlines(neutral, deltas, plan.held, rows)
     kept = [k for k, acted in enumerate(held) if acted or ruled[k]]
     moved = still + deltas.take(kept, axis=0)[:, :plan.outline].reshape(len(kept), len(contour), 2)
     return np.concatenate([still[None], moved])

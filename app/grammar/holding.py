@@ -23,6 +23,7 @@ none: it only corrects what truly crosses its bound.
 from __future__ import annotations
 
 import math
+import operator
 from collections.abc import Callable, Sequence
 
 import numpy as np
@@ -120,6 +121,7 @@ class Holding:
         self._outline_ops: tuple[tuple, ...] = ()
         self._outline_slots: tuple[int, ...] = ()
         self._outline_flat = np.zeros(0, dtype=np.intp)
+        self._outline_position: dict[int, int] = {}
         self._by_list: dict[int, tuple[list, tuple[tuple[tuple, ...], tuple[tuple, ...]]]] = {}
         self._by_neutral: dict[int, tuple[np.ndarray, tuple]] = {}
         self._by_names: dict[tuple[str, ...], tuple[tuple[tuple, ...], tuple[tuple, ...]]] = {}
@@ -188,6 +190,7 @@ class Holding:
         touched |= {k for j in touched for k, _ in self._deps.get(j, ())}
         self._outline_slots = tuple(sorted(touched))
         self._outline_flat = self.slots[list(self._outline_slots)]
+        self._outline_position = {j: i for i, j in enumerate(self._outline_slots)}
 
     def hold_outline(self, neutral: np.ndarray, delta: np.ndarray) -> dict[str, float]:
         """Only the relations that move the head outline (the chin's), on neutral + delta (delta takes
@@ -200,25 +203,28 @@ class Holding:
         """The flat coordinates (2 * point + axis) hold_outlines reads and moves, in its order."""
         return tuple(self._outline_flat.tolist())
 
-    def hold_outlines(self, neutral: np.ndarray, deltas: np.ndarray,
-                      columns: np.ndarray | None = None) -> list[dict[str, float]]:
+    def hold_outlines(self, neutral: np.ndarray, deltas: np.ndarray, columns: Sequence[int] | None = None,
+                      rows: list[list[float]] | None = None) -> list[dict[str, float]]:
         """`hold_outline` on each of a stack of deltas (k, P, 2), C-contiguous (each takes its
         movements in place): framing holds every prototype of an identity, its slots read in one call.
 
         With `columns`, deltas is (k, m), some m coordinates of each: `columns` says where each of
-        `outline_coordinates` is among them (framing moves only the few coordinates it reads)."""
+        `outline_coordinates` is among them (framing moves only the few coordinates it reads), and
+        `rows` may be deltas as lists (`tolist`), when the caller has them already."""
         scale, clear, base_arr, base = self._neutral(neutral)
         flat = deltas.reshape(len(deltas), -1)
-        at = self._outline_flat if columns is None else columns
-        column = dict(zip(self._outline_slots, at.tolist()))
+        at = self._outline_flat.tolist() if columns is None else columns
+        rows = flat.tolist() if rows is None else rows
+        # The few values read are added as Python floats (the same IEEE sums NumPy's add makes), so the
+        # rows come out of one `tolist`; a moved slot's delta is written back to its column of `flat`.
+        start, slots = neutral.reshape(-1).take(self._outline_flat).tolist(), self._outline_slots
         out = []
-        # The ops read and move slots by number: a dict of the few they touch serves as the list of all.
-        rows = (neutral.reshape(-1).take(self._outline_flat) + flat.take(at, axis=1)).tolist()
         for k, row in enumerate(rows):
-            vals = dict(zip(self._outline_slots, row))
+            # The ops read and move slots by number: a dict of the few they touch serves as the list of all.
+            vals = dict(zip(slots, map(operator.add, start, map(row.__getitem__, at))))
             acted: dict[str, float] = {}
             for j, d in self._run(self._outline_ops, vals, scale, clear, base, acted).items():
-                flat[k, column[j]] += d
+                flat[k, at[self._outline_position[j]]] += d
             out.append(acted)
         return out
 
