@@ -142,11 +142,12 @@ def identity_of(spec: IdentitySpec) -> Identity:
     streams = Streams(spec.seed)
     profile = choose_profile(pop, streams)
     sampler = _sampler(profile)
-    values = sampler.sample(streams)
-    points = landmark_model().positions(values)
+    values = sampler.sample_values(streams)
+    lm = landmark_model()
+    points = lm.positions(np.array(values))
     if spec.asymmetry > 0.0:
         points = points + spec.asymmetry * _asymmetry_offsets(streams)
-    return _frozen(Identity(spec.seed, pop, profile, sampler.as_dict(values), landmark_model().names,
+    return _frozen(Identity(spec.seed, pop, profile, dict(zip(sampler.names, values)), lm.names,
                             points, spec.asymmetry, spec))
 
 

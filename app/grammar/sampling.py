@@ -120,8 +120,10 @@ class MeasurementSampler:
             cdf = (_STD.cdf((lo - norm.mean) / norm.sd), _STD.cdf((hi - norm.mean) / norm.sd))
             self._root_steps.append((self.index[name], norm.mean, norm.sd, *cdf, self._u_pos[name],
                                      tuple(self._split_steps(name))))
-        # A derived value's terms as (indices, coefficients), for one map over the values.
-        self._derived_terms = [(out, tuple(i for i, _ in terms), tuple(c for _, c in terms), const)
+        # A derived value's terms as (indices, coefficients), for one map over the values; with one or
+        # two terms, as (index, coefficient) pairs for a plain loop (see `_values`).
+        self._derived_terms = [(out, tuple(i for i, _ in terms), tuple(c for _, c in terms),
+                                tuple(terms) if len(terms) <= 2 else None, const)
                                for out, terms, const in self._derived]
 
     def _split_steps(self, name: str) -> list[tuple]:
@@ -168,6 +170,13 @@ class MeasurementSampler:
         return self.from_uniforms(np.full(len(self._drawn), 0.5))
 
     def from_uniforms(self, u: np.ndarray) -> np.ndarray:
+        return np.array(self._values(u))
+
+    def sample_values(self, streams: Streams) -> list[float]:
+        """`sample` as Python floats (what a dict of the measurements is made of)."""
+        return self._values(self.uniforms(streams))
+
+    def _values(self, u: np.ndarray) -> list[float]:
         independent = self._ind_mean + self._ind_sd * ndtri(self._ind_cdf_lo + u.take(self._ind_u) * self._ind_cdf_span)
         # The relations and the derived values are a few dozen scalars: Python floats do the same
         # IEEE arithmetic as NumPy's scalars, without a NumPy call per element.
@@ -188,9 +197,17 @@ class MeasurementSampler:
                 v[part] = p_mean + p_sd * inv_cdf(p_lo + uu[p_pos] * (p_hi - p_lo))
                 v[remainder] = (total - c_part * v[part]) / c_rem
         get = v.__getitem__
-        for out, idx, coef, const in self._derived_terms:
-            v[out] = const + sum(map(operator.mul, coef, map(get, idx)))
-        return np.array(v)
+        for out, idx, coef, pairs, const in self._derived_terms:
+            if pairs is None:
+                v[out] = const + sum(map(operator.mul, coef, map(get, idx)))
+                continue
+            # sum()'s own additions, written out: from 0.0, in order (for one or two terms every
+            # Python's sum() gives exactly this; 3.12's compensated sum() can differ from it for more).
+            total = 0.0
+            for i, c in pairs:
+                total += c * v[i]
+            v[out] = const + total
+        return v
 
     def from_uniforms_batch(self, u: np.ndarray, relations_only: bool = False) -> np.ndarray:
         """`from_uniforms` for many faces at once: (N, streams) uniforms -> (N, measurements) values.
