@@ -73,6 +73,7 @@ def stream_keys(names: list[str] | tuple[str, ...]) -> np.ndarray:
 
 
 _SHIFTS = tuple(_constant(k) for k in (30, 27, 31, 11))
+_add, _xor, _mul, _shift = np.add, np.bitwise_xor, np.multiply, np.right_shift
 
 
 def _splitmix64(z: np.ndarray, scratch: np.ndarray) -> np.ndarray:
@@ -80,15 +81,17 @@ def _splitmix64(z: np.ndarray, scratch: np.ndarray) -> np.ndarray:
 
     uint64 arithmetic wraps modulo 2^64 by itself, so no mask is needed, and NumPy does not
     warn about overflow in array arithmetic (only in scalar arithmetic); the shifts go to a
-    scratch array, so a face's ~100 uniforms cost a dozen ufunc calls and no allocation.
+    scratch array, so a face's ~100 uniforms cost a dozen ufunc calls and no allocation. The
+    ufuncs are called with their output as a positional argument: the cheapest call there is
+    (an in-place operator, or `out=`, costs a tenth of a microsecond more on a few dozen values).
     """
     s30, s27, s31, _ = _SHIFTS
-    z += _GOLDEN
-    z ^= np.right_shift(z, s30, out=scratch)
-    z *= _M1
-    z ^= np.right_shift(z, s27, out=scratch)
-    z *= _M2
-    z ^= np.right_shift(z, s31, out=scratch)
+    _add(z, _GOLDEN, z)
+    _xor(z, _shift(z, s30, scratch), z)
+    _mul(z, _M1, z)
+    _xor(z, _shift(z, s27, scratch), z)
+    _mul(z, _M2, z)
+    _xor(z, _shift(z, s31, scratch), z)
     return z
 
 
@@ -103,9 +106,8 @@ def _splitmix64_int(z: int) -> int:
 def _to_unit(bits: np.ndarray, scratch: np.ndarray) -> np.ndarray:
     # 53 high bits -> [0, 1); +0.5 ulp keeps values strictly inside (0, 1) for inverse CDFs. The
     # add converts the integers to float64 itself (exactly: they are below 2^53), one call for two.
-    unit = np.add(np.right_shift(bits, _SHIFTS[3], out=scratch), 0.5)
-    unit *= 1.0 / 9007199254740992.0
-    return unit
+    unit = _add(_shift(bits, _SHIFTS[3], scratch), 0.5)
+    return _mul(unit, 1.0 / 9007199254740992.0, unit)
 
 
 class Streams:
