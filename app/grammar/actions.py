@@ -28,7 +28,7 @@ is `rule_files`; this module compiles the rules and applies them.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 from pathlib import Path
@@ -105,45 +105,60 @@ class RuleSet:
         """Indices of the points some acting rule moves for this vector."""
         return np.unique(self._target[self.unit_intensities(vector)[self._unit] > 0.0])
 
-    def displacer(self, levels: np.ndarray, points: np.ndarray | None = None,
-                  coords: np.ndarray | None = None) -> Callable[[np.ndarray], np.ndarray]:
+    def displacer(self, levels: np.ndarray,
+                  points: np.ndarray | None = None) -> Callable[[np.ndarray], np.ndarray]:
         """`displacement` for k fixed unit-intensity rows, as a function of the neutral face giving
-        (k, P, 2); with `points` (indices) only those points move, at the cost of their rules alone;
-        with `coords` (distinct flat coordinates, 2 * point + axis) it gives (k, len(coords)), the
-        movement of those coordinates alone, in that order. What depends on the rows alone is
-        computed here, once: an expression reuses it for every face it moves, framing for every
-        identity."""
-        size = 2 * len(point_index())
-        if coords is not None:
-            column = np.full(size, -1, dtype=np.intp)
-            column[coords] = np.arange(len(coords))
-            rows = np.flatnonzero(column[self._flat] >= 0)
-        else:
-            rows = slice(None) if points is None else np.flatnonzero(np.isin(self._target, points))
+        (k, P, 2); with `points` (indices) only those points move, at the cost of their rules alone.
+        What depends on the rows alone is computed here, once: an expression reuses it for every
+        face it moves, framing for every identity."""
+        rows = slice(None) if points is None else np.flatnonzero(np.isin(self._target, points))
         weight = self._weights(levels[:, self._unit[rows]], rows)  # (k, rules)
         # A rule that does not act adds 0 to its coordinate: bincount adds from 0, so leaving it
-        # out changes no sum, and an expression's few acting rules are all that is computed. A
-        # coordinate's rules keep their order in any layout, so its sum is the same in each.
+        # out changes no sum, and an expression's few acting rules are all that is computed.
         k_of, rule_of = np.nonzero(weight)
-        acting = rule_of if isinstance(rows, slice) else rows[rule_of]
+        acting = rule_of if points is None else rows[rule_of]
         w = weight[k_of, rule_of]
         a = 2 * self._span_a[acting] + self._span_axis[acting]
         b = 2 * self._span_b[acting] + self._span_axis[acting]
-        k = len(levels)
-        if coords is not None:
-            size = len(coords)
-            where = column[self._flat[acting]] + size * k_of
-            shape: tuple[int, ...] = (k, size)
-        else:
-            where = self._flat[acting] + size * k_of
-            shape = (k, size // 2, 2)
+        k, size = len(levels), 2 * len(point_index())
+        where = self._flat[acting] + size * k_of
 
         def displace(neutral: np.ndarray) -> np.ndarray:
             flat = neutral.reshape(-1)
             span = np.abs(flat.take(a) - flat.take(b))
-            return np.bincount(where, weights=w * span, minlength=k * size).reshape(shape)
+            return np.bincount(where, weights=w * span, minlength=k * size).reshape(k, *neutral.shape)
 
         return displace
+
+    def mover(self, levels: np.ndarray, coords: Sequence[int]) -> Callable[[np.ndarray], list[list[float]]]:
+        """The movement of a few flat coordinates (2 * point + axis, distinct) for k fixed
+        unit-intensity rows, as a function of the neutral face giving k lists of Python floats, one
+        value per coordinate in `coords` order: what framing reads of each prototype.
+
+        A handful of rules move them, so plain floats cost less than the array calls of `displacer`.
+        The values are its values: each rule's product is the same, and a coordinate's products are
+        added in rule order from 0, as its bincount adds them."""
+        size, k = len(coords), len(levels)
+        column = {c: i for i, c in enumerate(coords)}
+        rows = np.flatnonzero(np.isin(self._flat, list(coords)))
+        weight = self._weights(levels[:, self._unit[rows]], rows)  # (k, rules)
+        k_of, rule_of = np.nonzero(weight)  # by row, then by rule: the order bincount adds in
+        acting = rows[rule_of]
+        where = [size * j + column[c] for j, c in zip(k_of.tolist(), self._flat[acting].tolist())]
+        a = (2 * self._span_a[acting] + self._span_axis[acting]).tolist()
+        b = (2 * self._span_b[acting] + self._span_axis[acting]).tolist()
+        terms = tuple(zip(where, weight[k_of, rule_of].tolist(), a, b))
+        read = sorted({*a, *b})
+        read_at = np.array(read, dtype=np.intp)
+
+        def move(neutral: np.ndarray) -> list[list[float]]:
+            at = dict(zip(read, neutral.reshape(-1).take(read_at).tolist()))
+            out = [0.0] * (k * size)
+            for i, w, ia, ib in terms:
+                out[i] += w * abs(at[ia] - at[ib])
+            return [out[j * size:(j + 1) * size] for j in range(k)]
+
+        return move
 
     def _weights(self, level: np.ndarray, rows: np.ndarray | slice) -> np.ndarray:
         """alpha (y flipped) times each rule's factor at its unit's level: envelope I, slide I - 1

@@ -161,10 +161,10 @@ def express(identity: Identity, spec: ExpressionSpec | None = None) -> Expressed
 @dataclass(frozen=True)
 class _OutlinePlan:
     """How framing moves a rule set's prototypes, worked out once per rule set: only the coordinates it
-    reads are moved (the head outline's, then the few others the outline's relations read), so the
-    rules' sums fill a few dozen columns where the whole face has several hundred."""
+    reads are moved (the head outline's, then the few others the outline's relations read), a few
+    dozen values a handful of rules move, as Python floats (`RuleSet.mover`)."""
 
-    displace: Callable[[np.ndarray], np.ndarray]  # neutral (P, 2) -> (k, columns) movements
+    move: Callable[[np.ndarray], list[list[float]]]  # neutral (P, 2) -> k rows of the columns' movements
     outline: int  # the first `outline` columns are the head outline's points, x and y, in curve order
     held: tuple[int, ...]  # the column of each of Holding.outline_coordinates (what its relations read)
 
@@ -188,8 +188,7 @@ def _outline_plan(ruleset_id: str) -> _OutlinePlan | None:
     columns = [2 * p + axis for p in contour for axis in (0, 1)]
     columns += sorted(set(model.holding.outline_coordinates) - set(columns))
     held = tuple(columns.index(c) for c in model.holding.outline_coordinates)
-    return _OutlinePlan(rules.displacer(np.array(rows), coords=np.array(columns, dtype=np.intp)),
-                        2 * len(contour), held)
+    return _OutlinePlan(rules.mover(np.array(rows), columns), 2 * len(contour), held)
 
 
 def head_outlines(neutral: np.ndarray, rules: RuleSet) -> np.ndarray:
@@ -202,15 +201,13 @@ def head_outlines(neutral: np.ndarray, rules: RuleSet) -> np.ndarray:
     plan = _outline_plan(rules.id)
     if plan is None:
         return still[None]
-    deltas = plan.displace(neutral)
-    rows = deltas.tolist()  # a few dozen values each, read as Python floats
+    rows = plan.move(neutral)
     # Whether the rules moved the outline, read before the relations act: where no relation acts
     # (hold_outline reports nothing), they move nothing, so it is the same question asked after.
     ruled = [any(row[:plan.outline]) for row in rows]
-    held = model.holding.hold_outlines(neutral, deltas, plan.held, rows)
-    kept = [k for k, acted in enumerate(held) if acted or ruled[k]]
-    moved = still + deltas.take(kept, axis=0)[:, :plan.outline].reshape(len(kept), len(contour), 2)
-    return np.concatenate([still[None], moved])
+    held = model.holding.hold_outline_rows(neutral, rows, plan.held)
+    kept = [row[:plan.outline] for row, acted, by_rules in zip(rows, held, ruled) if acted or by_rules]
+    return np.concatenate([still[None], still + np.array(kept).reshape(len(kept), len(contour), 2)])
 
 
 def _width(curve: Curve, vector: Mapping[int, float], rules: RuleSet) -> float:

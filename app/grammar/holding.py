@@ -122,6 +122,7 @@ class Holding:
         self._outline_slots: tuple[int, ...] = ()
         self._outline_flat = np.zeros(0, dtype=np.intp)
         self._outline_position: dict[int, int] = {}
+        self.outline_coordinates: tuple[int, ...] = ()
         self._by_list: dict[int, tuple[list, tuple[tuple[tuple, ...], tuple[tuple, ...]]]] = {}
         self._by_neutral: dict[int, tuple[np.ndarray, tuple]] = {}
         self._by_names: dict[tuple[str, ...], tuple[tuple[tuple, ...], tuple[tuple, ...]]] = {}
@@ -191,40 +192,34 @@ class Holding:
         self._outline_slots = tuple(sorted(touched))
         self._outline_flat = self.slots[list(self._outline_slots)]
         self._outline_position = {j: i for i, j in enumerate(self._outline_slots)}
+        # The flat coordinates (2 * point + axis) hold_outline reads and moves, in its order.
+        self.outline_coordinates: tuple[int, ...] = tuple(self._outline_flat.tolist())
 
     def hold_outline(self, neutral: np.ndarray, delta: np.ndarray) -> dict[str, float]:
         """Only the relations that move the head outline (the chin's), on neutral + delta (delta takes
         their movements in place): what framing a prototype needs. The lip relations above them move a
         prototype's lower lip by a fraction of a millimetre at most, so they are left out here."""
-        return self.hold_outlines(neutral, delta[None])[0]
+        rows = [delta.reshape(-1).tolist()]
+        acted = self.hold_outline_rows(neutral, rows, self.outline_coordinates)[0]
+        delta.flat[:] = rows[0]
+        return acted
 
-    @property
-    def outline_coordinates(self) -> tuple[int, ...]:
-        """The flat coordinates (2 * point + axis) hold_outlines reads and moves, in its order."""
-        return tuple(self._outline_flat.tolist())
+    def hold_outline_rows(self, neutral: np.ndarray, rows: list[list[float]],
+                          columns: Sequence[int]) -> list[dict[str, float]]:
+        """`hold_outline` on each of some rows of movements, Python floats (each takes its movements in
+        place): framing holds every prototype of an identity, with `columns` the place of each of
+        `outline_coordinates` in a row (framing moves only the few coordinates it reads).
 
-    def hold_outlines(self, neutral: np.ndarray, deltas: np.ndarray, columns: Sequence[int] | None = None,
-                      rows: list[list[float]] | None = None) -> list[dict[str, float]]:
-        """`hold_outline` on each of a stack of deltas (k, P, 2), C-contiguous (each takes its
-        movements in place): framing holds every prototype of an identity, its slots read in one call.
-
-        With `columns`, deltas is (k, m), some m coordinates of each: `columns` says where each of
-        `outline_coordinates` is among them (framing moves only the few coordinates it reads), and
-        `rows` may be deltas as lists (`tolist`), when the caller has them already."""
+        The few values read are added as Python floats, the same IEEE sums an array's add makes."""
         scale, clear, base_arr, base = self._neutral(neutral)
-        flat = deltas.reshape(len(deltas), -1)
-        at = self._outline_flat.tolist() if columns is None else columns
-        rows = flat.tolist() if rows is None else rows
-        # The few values read are added as Python floats (the same IEEE sums NumPy's add makes), so the
-        # rows come out of one `tolist`; a moved slot's delta is written back to its column of `flat`.
         start, slots = neutral.reshape(-1).take(self._outline_flat).tolist(), self._outline_slots
         out = []
-        for k, row in enumerate(rows):
+        for row in rows:
             # The ops read and move slots by number: a dict of the few they touch serves as the list of all.
-            vals = dict(zip(slots, map(operator.add, start, map(row.__getitem__, at))))
+            vals = dict(zip(slots, map(operator.add, start, map(row.__getitem__, columns))))
             acted: dict[str, float] = {}
             for j, d in self._run(self._outline_ops, vals, scale, clear, base, acted).items():
-                flat[k, at[self._outline_position[j]]] += d
+                row[columns[self._outline_position[j]]] += d
             out.append(acted)
         return out
 
