@@ -498,3 +498,15 @@ def test_refined_units_without_changes_equal_the_papers(unit: tuple[int, ...], i
 def test_refined_adds_units_and_keeps_every_paper_unit():
     assert set(units_of("paper")) < set(units_of("refined"))
     assert set(units_of("refined")) - set(units_of("paper")) == {(10,), (24,)}
+
+
+@pytest.mark.parametrize("rs_id", RULESETS)
+def test_mover_gives_exactly_the_displacers_movements(rs_id: str):
+    """Framing moves a few coordinates in Python floats: the very values the arrays give."""
+    rs = ruleset(rs_id)
+    coords = list(range(0, 2 * len(landmark_model().names), 3))
+    levels = np.array([rs.unit_intensities(v) for v in ({1: 0.4, 2: 1.0}, {12: 0.75, 6: 0.3}, {26: 1.0, 27: 0.5})])
+    for identity in all_identities():
+        moved = rs.mover(levels, coords)(identity.neutral)
+        full = rs.displacer(levels)(identity.neutral).reshape(len(levels), -1)
+        assert moved == full[:, coords].tolist()
