@@ -165,7 +165,7 @@ class _OutlinePlan:
     dozen values a handful of rules move, as Python floats (`RuleSet.mover`)."""
 
     move: Callable[[np.ndarray], list[list[float]]]  # neutral (P, 2) -> k rows of the columns' movements
-    outline: int  # the first `outline` columns are the head outline's points, x and y, in curve order
+    outline: np.ndarray  # the first columns: the head outline's flat coordinates (x, y per point, in curve order)
     held: tuple[int, ...]  # the column of each of Holding.outline_coordinates (what its relations read)
 
 
@@ -188,7 +188,7 @@ def _outline_plan(ruleset_id: str) -> _OutlinePlan | None:
     columns = [2 * p + axis for p in contour for axis in (0, 1)]
     columns += sorted(set(model.holding.outline_coordinates) - set(columns))
     held = tuple(columns.index(c) for c in model.holding.outline_coordinates)
-    return _OutlinePlan(rules.mover(np.array(rows), columns), 2 * len(contour), held)
+    return _OutlinePlan(rules.mover(np.array(rows), columns), np.array(columns[:2 * len(contour)]), held)
 
 
 def head_outlines(neutral: np.ndarray, rules: RuleSet) -> np.ndarray:
@@ -196,18 +196,21 @@ def head_outlines(neutral: np.ndarray, rules: RuleSet) -> np.ndarray:
     expression's that moves it, as drawn: the rules, then the relations that move the outline (the
     jaw a dropped lip pushes down)."""
     model = face_model()
-    contour = model.curves["contour"].index
-    still = neutral.take(contour, axis=0)
     plan = _outline_plan(rules.id)
     if plan is None:
-        return still[None]
+        return neutral.take(model.curves["contour"].index, axis=0)[None]
+    still = neutral.reshape(-1).take(plan.outline).tolist()
     rows = plan.move(neutral)
     # Whether the rules moved the outline, read before the relations act: where no relation acts
     # (hold_outline reports nothing), they move nothing, so it is the same question asked after.
-    ruled = [any(row[:plan.outline]) for row in rows]
+    n = len(still)
+    ruled = [any(row[:n]) for row in rows]
     held = model.holding.hold_outline_rows(neutral, rows, plan.held)
-    kept = [row[:plan.outline] for row, acted, by_rules in zip(rows, held, ruled) if acted or by_rules]
-    return np.concatenate([still[None], still + np.array(kept).reshape(len(kept), len(contour), 2)])
+    # The kept outlines' coordinates added as Python floats (the same sums as arrays), so that the
+    # stack is made by one array call.
+    outlines = still + [x + d for row, acted, by_rules in zip(rows, held, ruled) if acted or by_rules
+                        for x, d in zip(still, row)]
+    return np.array(outlines).reshape(-1, n // 2, 2)
 
 
 def _width(curve: Curve, vector: Mapping[int, float], rules: RuleSet) -> float:
