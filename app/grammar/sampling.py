@@ -51,11 +51,6 @@ class _Split:
     c_rem: float
 
 
-def _truncnorm(u: float, mean: float, sd: float, lo: float, hi: float) -> float:
-    a, b = _STD.cdf((lo - mean) / sd), _STD.cdf((hi - mean) / sd)
-    return mean + sd * _STD.inv_cdf(a + u * (b - a))
-
-
 def _truncnorm_batch(u: np.ndarray, mean: float, sd: float, lo, hi) -> np.ndarray:
     a, b = ndtr((np.asarray(lo) - mean) / sd), ndtr((np.asarray(hi) - mean) / sd)
     return mean + sd * ndtri(a + u * (b - a))
@@ -111,6 +106,8 @@ class MeasurementSampler:
         # Python floats: a NumPy scalar operand is converted to an array on every call.
         self._ind_cdf_lo = float(ndtr(-1.0))
         self._ind_cdf_span = float(ndtr(1.0) - ndtr(-1.0))
+        # Per independent value: (its place, its uniform's place, mean, SD), for the Python-float steps.
+        self._ind_steps = tuple(zip(self._ind_out_list, idx, self._ind_mean.tolist(), self._ind_sd.tolist()))
         self._u_pos = {n: i for i, n in enumerate(self._drawn)}
         # A relation's root is drawn from a range fixed per profile: its CDF bounds are too. Each
         # root's splits, in the order `_split` visits them, with the constants each step reads.
@@ -177,12 +174,13 @@ class MeasurementSampler:
         return self._values(self.uniforms(streams))
 
     def _values(self, u: np.ndarray) -> list[float]:
-        independent = self._ind_mean + self._ind_sd * ndtri(self._ind_cdf_lo + u.take(self._ind_u) * self._ind_cdf_span)
-        # The relations and the derived values are a few dozen scalars: Python floats do the same
-        # IEEE arithmetic as NumPy's scalars, without a NumPy call per element.
+        # A face's values are a few dozen scalars: Python floats do the same IEEE arithmetic as NumPy's
+        # arrays, without a NumPy call per step. The independent values' inverse CDF is scipy's, in one call.
         v, uu, inv_cdf = [0.0] * len(self.names), u.tolist(), _STD.inv_cdf
-        for i, value in zip(self._ind_out_list, independent.tolist()):
-            v[i] = value
+        cdf_lo, cdf_span = self._ind_cdf_lo, self._ind_cdf_span
+        z = ndtri([cdf_lo + uu[p] * cdf_span for _, p, _, _ in self._ind_steps]).tolist()
+        for (i, _, mean, sd), z_i in zip(self._ind_steps, z):
+            v[i] = mean + sd * z_i
         for out, mean, sd, a, b, pos, steps in self._root_steps:
             v[out] = mean + sd * inv_cdf(a + uu[pos] * (b - a))
             # Each split, as `_split_batch` resolves it, with Python floats.
@@ -190,8 +188,9 @@ class MeasurementSampler:
                 total = v[total_i]
                 lo = max(plo, (total - c_rem * rhi) / c_part)
                 hi = min(phi, (total - c_rem * rlo) / c_part)
-                # `_truncnorm` written out, NormalDist.cdf's own expression included (the standard
-                # normal's mean 0 and SD 1 change nothing in it): no call per bound.
+                # The part's truncated normal, mean + sd * inv_cdf(a + u (b - a)) with a and b the CDF
+                # at its bounds: NormalDist.cdf's own expression (Python 3.11 to 3.13) written out,
+                # where the standard normal's mean 0 and SD 1 change nothing: no call per bound.
                 p_lo = 0.5 * (1.0 + erf((lo - p_mean) / p_sd / _SQRT2))
                 p_hi = 0.5 * (1.0 + erf((hi - p_mean) / p_sd / _SQRT2))
                 v[part] = p_mean + p_sd * inv_cdf(p_lo + uu[p_pos] * (p_hi - p_lo))
