@@ -117,6 +117,7 @@ class Holding:
         # a few, kept per identity as a dict where a list of every slot would be ~120 floats.
         self._base_slots = sorted({op[1] for op in ops if op[0] == "limit"} |
                                   {j for op in ops if op[0] == "order" and op[4] == "both" for j in op[1:3]})
+        self._base_flat = self.slots[self._base_slots]  # their flat coordinates
         self.feature_ops = tuple(op for op, r in zip(self.ops, relations) if not r.wrinkle)
         self._outline_ops: tuple[tuple, ...] = ()
         self._outline_slots: tuple[int, ...] = ()
@@ -159,7 +160,7 @@ class Holding:
         wrinkle relations act.
         """
         feature_ops, wrinkle_ops = self.active(curves)
-        scale, clear, base_arr, base = self._neutral(neutral)
+        scale, clear, base = self._neutral(neutral)
         acted: dict[str, float] = {}
         points = neutral + follow(delta)
         flat_p = points.reshape(-1)
@@ -211,7 +212,7 @@ class Holding:
         `outline_coordinates` in a row (framing moves only the few coordinates it reads).
 
         The few values read are added as Python floats, the same IEEE sums an array's add makes."""
-        scale, clear, base_arr, base = self._neutral(neutral)
+        scale, clear, base = self._neutral(neutral)
         start, slots = neutral.reshape(-1).take(self._outline_flat).tolist(), self._outline_slots
         out = []
         for row in rows:
@@ -223,9 +224,9 @@ class Holding:
             out.append(acted)
         return out
 
-    def _neutral(self, neutral: np.ndarray) -> tuple[list[float], list[float], np.ndarray, dict[int, float]]:
-        """Per op its scale S and its clear distance (gap + soft) * S; the slots' neutral values (all,
-        and those the ops read by slot).
+    def _neutral(self, neutral: np.ndarray) -> tuple[list[float], list[float], dict[int, float]]:
+        """Per op its scale S and its clear distance (gap + soft) * S; the neutral values of the slots
+        the ops read by slot.
 
         They depend on the identity alone: a game shows one character's many expressions, so the
         last few hundred identities' values are kept, keyed by their (read-only, cached) neutral
@@ -236,9 +237,8 @@ class Holding:
             return hit[1]
         flat_n = neutral.reshape(-1)
         scale = np.abs(flat_n.take(self.span_a) - flat_n.take(self.span_b))
-        base_arr = flat_n.take(self.slots)
-        base = dict(zip(self._base_slots, base_arr.take(self._base_slots).tolist()))
-        out = (scale.tolist(), (scale * self.clear).tolist(), base_arr, base)
+        base = dict(zip(self._base_slots, flat_n.take(self._base_flat).tolist()))
+        out = (scale.tolist(), (scale * self.clear).tolist(), base)
         if not neutral.flags.writeable:
             if len(self._by_neutral) >= 512:
                 self._by_neutral.pop(next(iter(self._by_neutral)))
