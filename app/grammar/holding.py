@@ -194,7 +194,7 @@ class Holding:
         self._outline_flat = self.slots[list(self._outline_slots)]
         self._outline_position = {j: i for i, j in enumerate(self._outline_slots)}
         # The flat coordinates (2 * point + axis) hold_outline reads and moves, in its order.
-        self.outline_coordinates: tuple[int, ...] = tuple(self._outline_flat.tolist())
+        self.outline_coordinates = tuple(self._outline_flat.tolist())
 
     def hold_outline(self, neutral: np.ndarray, delta: np.ndarray) -> dict[str, float]:
         """Only the relations that move the head outline (the chin's), on neutral + delta (delta takes

@@ -21,9 +21,9 @@ Every drawn value is the inverse-CDF image of one uniform from the stream named
 from __future__ import annotations
 
 import math
-from math import erf
 import operator
 from dataclasses import dataclass
+from math import erf
 from statistics import NormalDist
 
 import numpy as np
