@@ -28,7 +28,7 @@ is `rule_files`; this module compiles the rules and applies them.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 from pathlib import Path
@@ -129,6 +129,36 @@ class RuleSet:
             return np.bincount(where, weights=w * span, minlength=k * size).reshape(k, *neutral.shape)
 
         return displace
+
+    def mover(self, levels: np.ndarray, coords: Sequence[int]) -> Callable[[np.ndarray], list[list[float]]]:
+        """The movement of a few flat coordinates (2 * point + axis, distinct) for k fixed
+        unit-intensity rows, as a function of the neutral face giving k lists of Python floats, one
+        value per coordinate in `coords` order: what framing reads of each prototype.
+
+        A handful of rules move them, so plain floats cost less than the array calls of `displacer`.
+        The values are its values: each rule's product is the same, and a coordinate's products are
+        added in rule order from 0, as its bincount adds them."""
+        size, k = len(coords), len(levels)
+        column = {c: i for i, c in enumerate(coords)}
+        rows = np.flatnonzero(np.isin(self._flat, list(coords)))
+        weight = self._weights(levels[:, self._unit[rows]], rows)  # (k, rules)
+        k_of, rule_of = np.nonzero(weight)  # by row, then by rule: the order bincount adds in
+        acting = rows[rule_of]
+        where = [size * j + column[c] for j, c in zip(k_of.tolist(), self._flat[acting].tolist())]
+        a = (2 * self._span_a[acting] + self._span_axis[acting]).tolist()
+        b = (2 * self._span_b[acting] + self._span_axis[acting]).tolist()
+        terms = tuple(zip(where, weight[k_of, rule_of].tolist(), a, b))
+        read = sorted({*a, *b})
+        read_at = np.array(read, dtype=np.intp)
+
+        def move(neutral: np.ndarray) -> list[list[float]]:
+            at = dict(zip(read, neutral.reshape(-1).take(read_at).tolist()))
+            out = [0.0] * (k * size)
+            for i, w, ia, ib in terms:
+                out[i] += w * abs(at[ia] - at[ib])
+            return [out[j * size:(j + 1) * size] for j in range(k)]
+
+        return move
 
     def _weights(self, level: np.ndarray, rows: np.ndarray | slice) -> np.ndarray:
         """alpha (y flipped) times each rule's factor at its unit's level: envelope I, slide I - 1

@@ -23,6 +23,7 @@ none: it only corrects what truly crosses its bound.
 from __future__ import annotations
 
 import math
+import operator
 from collections.abc import Callable, Sequence
 
 import numpy as np
@@ -116,10 +117,13 @@ class Holding:
         # a few, kept per identity as a dict where a list of every slot would be ~120 floats.
         self._base_slots = sorted({op[1] for op in ops if op[0] == "limit"} |
                                   {j for op in ops if op[0] == "order" and op[4] == "both" for j in op[1:3]})
+        self._base_flat = self.slots[self._base_slots]  # their flat coordinates
         self.feature_ops = tuple(op for op, r in zip(self.ops, relations) if not r.wrinkle)
         self._outline_ops: tuple[tuple, ...] = ()
         self._outline_slots: tuple[int, ...] = ()
         self._outline_flat = np.zeros(0, dtype=np.intp)
+        self._outline_position: dict[int, int] = {}
+        self.outline_coordinates: tuple[int, ...] = ()
         self._by_list: dict[int, tuple[list, tuple[tuple[tuple, ...], tuple[tuple, ...]]]] = {}
         self._by_neutral: dict[int, tuple[np.ndarray, tuple]] = {}
         self._by_names: dict[tuple[str, ...], tuple[tuple[tuple, ...], tuple[tuple, ...]]] = {}
@@ -156,7 +160,7 @@ class Holding:
         wrinkle relations act.
         """
         feature_ops, wrinkle_ops = self.active(curves)
-        scale, clear, base_arr, base = self._neutral(neutral)
+        scale, clear, base = self._neutral(neutral)
         acted: dict[str, float] = {}
         points = neutral + follow(delta)
         flat_p = points.reshape(-1)
@@ -188,30 +192,41 @@ class Holding:
         touched |= {k for j in touched for k, _ in self._deps.get(j, ())}
         self._outline_slots = tuple(sorted(touched))
         self._outline_flat = self.slots[list(self._outline_slots)]
+        self._outline_position = {j: i for i, j in enumerate(self._outline_slots)}
+        # The flat coordinates (2 * point + axis) hold_outline reads and moves, in its order.
+        self.outline_coordinates = tuple(self._outline_flat.tolist())
 
     def hold_outline(self, neutral: np.ndarray, delta: np.ndarray) -> dict[str, float]:
         """Only the relations that move the head outline (the chin's), on neutral + delta (delta takes
         their movements in place): what framing a prototype needs. The lip relations above them move a
         prototype's lower lip by a fraction of a millimetre at most, so they are left out here."""
-        return self.hold_outlines(neutral, delta[None])[0]
+        rows = [delta.reshape(-1).tolist()]
+        acted = self.hold_outline_rows(neutral, rows, self.outline_coordinates)[0]
+        delta.flat[:] = rows[0]
+        return acted
 
-    def hold_outlines(self, neutral: np.ndarray, deltas: np.ndarray) -> list[dict[str, float]]:
-        """`hold_outline` on each of a stack of deltas (k, P, 2), C-contiguous (each takes its
-        movements in place): framing holds every prototype of an identity, its slots read in one call."""
-        scale, clear, base_arr, base = self._neutral(neutral)
-        flat, at = deltas.reshape(len(deltas), -1), self._outline_flat
+    def hold_outline_rows(self, neutral: np.ndarray, rows: list[list[float]],
+                          columns: Sequence[int]) -> list[dict[str, float]]:
+        """`hold_outline` on each of some rows of movements, Python floats (each takes its movements in
+        place): framing holds every prototype of an identity, with `columns` the place of each of
+        `outline_coordinates` in a row (framing moves only the few coordinates it reads).
+
+        The few values read are added as Python floats, the same IEEE sums an array's add makes."""
+        scale, clear, base = self._neutral(neutral)
+        start, slots = neutral.reshape(-1).take(self._outline_flat).tolist(), self._outline_slots
         out = []
-        # The ops read and move slots by number: a dict of the few they touch serves as the list of all.
-        for row, flat_d in zip((neutral.reshape(-1).take(at) + flat.take(at, axis=1)).tolist(), flat):
-            vals = dict(zip(self._outline_slots, row))
+        for row in rows:
+            # The ops read and move slots by number: a dict of the few they touch serves as the list of all.
+            vals = dict(zip(slots, map(operator.add, start, map(row.__getitem__, columns))))
             acted: dict[str, float] = {}
-            self._apply(self._run(self._outline_ops, vals, scale, clear, base, acted), vals, flat_d)
+            for j, d in self._run(self._outline_ops, vals, scale, clear, base, acted).items():
+                row[columns[self._outline_position[j]]] += d
             out.append(acted)
         return out
 
-    def _neutral(self, neutral: np.ndarray) -> tuple[list[float], list[float], np.ndarray, dict[int, float]]:
-        """Per op its scale S and its clear distance (gap + soft) * S; the slots' neutral values (all,
-        and those the ops read by slot).
+    def _neutral(self, neutral: np.ndarray) -> tuple[list[float], list[float], dict[int, float]]:
+        """Per op its scale S and its clear distance (gap + soft) * S; the neutral values of the slots
+        the ops read by slot.
 
         They depend on the identity alone: a game shows one character's many expressions, so the
         last few hundred identities' values are kept, keyed by their (read-only, cached) neutral
@@ -222,9 +237,8 @@ class Holding:
             return hit[1]
         flat_n = neutral.reshape(-1)
         scale = np.abs(flat_n.take(self.span_a) - flat_n.take(self.span_b))
-        base_arr = flat_n.take(self.slots)
-        base = dict(zip(self._base_slots, base_arr.take(self._base_slots).tolist()))
-        out = (scale.tolist(), (scale * self.clear).tolist(), base_arr, base)
+        base = dict(zip(self._base_slots, flat_n.take(self._base_flat).tolist()))
+        out = (scale.tolist(), (scale * self.clear).tolist(), base)
         if not neutral.flags.writeable:
             if len(self._by_neutral) >= 512:
                 self._by_neutral.pop(next(iter(self._by_neutral)))

@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 import operator
 from dataclasses import dataclass
+from math import erf
 from statistics import NormalDist
 
 import numpy as np
@@ -33,6 +34,7 @@ from app.grammar.norms import Anthropometry, Measurement, Norm
 from app.grammar.seeding import Streams, stream_keys
 
 _STD = NormalDist()
+_SQRT2 = math.sqrt(2.0)  # as NormalDist.cdf divides by it
 INF = math.inf
 
 
@@ -47,11 +49,6 @@ class _Split:
     remainder: int  # index of b
     c_part: float
     c_rem: float
-
-
-def _truncnorm(u: float, mean: float, sd: float, lo: float, hi: float) -> float:
-    a, b = _STD.cdf((lo - mean) / sd), _STD.cdf((hi - mean) / sd)
-    return mean + sd * _STD.inv_cdf(a + u * (b - a))
 
 
 def _truncnorm_batch(u: np.ndarray, mean: float, sd: float, lo, hi) -> np.ndarray:
@@ -109,6 +106,8 @@ class MeasurementSampler:
         # Python floats: a NumPy scalar operand is converted to an array on every call.
         self._ind_cdf_lo = float(ndtr(-1.0))
         self._ind_cdf_span = float(ndtr(1.0) - ndtr(-1.0))
+        # Per independent value: (its place, its uniform's place, mean, SD), for the Python-float steps.
+        self._ind_steps = tuple(zip(self._ind_out_list, idx, self._ind_mean.tolist(), self._ind_sd.tolist()))
         self._u_pos = {n: i for i, n in enumerate(self._drawn)}
         # A relation's root is drawn from a range fixed per profile: its CDF bounds are too. Each
         # root's splits, in the order `_split` visits them, with the constants each step reads.
@@ -118,8 +117,10 @@ class MeasurementSampler:
             cdf = (_STD.cdf((lo - norm.mean) / norm.sd), _STD.cdf((hi - norm.mean) / norm.sd))
             self._root_steps.append((self.index[name], norm.mean, norm.sd, *cdf, self._u_pos[name],
                                      tuple(self._split_steps(name))))
-        # A derived value's terms as (indices, coefficients), for one map over the values.
-        self._derived_terms = [(out, tuple(i for i, _ in terms), tuple(c for _, c in terms), const)
+        # A derived value's terms as (indices, coefficients), for one map over the values; with one or
+        # two terms, as (index, coefficient) pairs for a plain loop (see `_values`).
+        self._derived_terms = [(out, tuple(i for i, _ in terms), tuple(c for _, c in terms),
+                                tuple(terms) if len(terms) <= 2 else None, const)
                                for out, terms, const in self._derived]
 
     def _split_steps(self, name: str) -> list[tuple]:
@@ -166,25 +167,46 @@ class MeasurementSampler:
         return self.from_uniforms(np.full(len(self._drawn), 0.5))
 
     def from_uniforms(self, u: np.ndarray) -> np.ndarray:
-        independent = self._ind_mean + self._ind_sd * ndtri(self._ind_cdf_lo + u.take(self._ind_u) * self._ind_cdf_span)
-        # The relations and the derived values are a few dozen scalars: Python floats do the same
-        # IEEE arithmetic as NumPy's scalars, without a NumPy call per element.
-        v, uu = [0.0] * len(self.names), u.tolist()
-        for i, value in zip(self._ind_out_list, independent.tolist()):
-            v[i] = value
+        return np.array(self._values(u))
+
+    def sample_values(self, streams: Streams) -> list[float]:
+        """`sample` as Python floats (what a dict of the measurements is made of)."""
+        return self._values(self.uniforms(streams))
+
+    def _values(self, u: np.ndarray) -> list[float]:
+        # A face's values are a few dozen scalars: Python floats do the same IEEE arithmetic as NumPy's
+        # arrays, without a NumPy call per step. The independent values' inverse CDF is scipy's, in one call.
+        v, uu, inv_cdf = [0.0] * len(self.names), u.tolist(), _STD.inv_cdf
+        cdf_lo, cdf_span = self._ind_cdf_lo, self._ind_cdf_span
+        z = ndtri([cdf_lo + uu[p] * cdf_span for _, p, _, _ in self._ind_steps]).tolist()
+        for (i, _, mean, sd), z_i in zip(self._ind_steps, z):
+            v[i] = mean + sd * z_i
         for out, mean, sd, a, b, pos, steps in self._root_steps:
-            v[out] = mean + sd * _STD.inv_cdf(a + uu[pos] * (b - a))
+            v[out] = mean + sd * inv_cdf(a + uu[pos] * (b - a))
             # Each split, as `_split_batch` resolves it, with Python floats.
             for total_i, part, remainder, c_part, c_rem, plo, phi, rlo, rhi, p_mean, p_sd, p_pos in steps:
                 total = v[total_i]
                 lo = max(plo, (total - c_rem * rhi) / c_part)
                 hi = min(phi, (total - c_rem * rlo) / c_part)
-                v[part] = _truncnorm(uu[p_pos], p_mean, p_sd, lo, hi)
+                # The part's truncated normal, mean + sd * inv_cdf(a + u (b - a)) with a and b the CDF
+                # at its bounds: NormalDist.cdf's own expression (Python 3.11 to 3.13) written out,
+                # where the standard normal's mean 0 and SD 1 change nothing: no call per bound.
+                p_lo = 0.5 * (1.0 + erf((lo - p_mean) / p_sd / _SQRT2))
+                p_hi = 0.5 * (1.0 + erf((hi - p_mean) / p_sd / _SQRT2))
+                v[part] = p_mean + p_sd * inv_cdf(p_lo + uu[p_pos] * (p_hi - p_lo))
                 v[remainder] = (total - c_part * v[part]) / c_rem
         get = v.__getitem__
-        for out, idx, coef, const in self._derived_terms:
-            v[out] = const + sum(map(operator.mul, coef, map(get, idx)))
-        return np.array(v)
+        for out, idx, coef, pairs, const in self._derived_terms:
+            if pairs is None:
+                v[out] = const + sum(map(operator.mul, coef, map(get, idx)))
+                continue
+            # sum()'s own additions, written out: from 0.0, in order (for one or two terms every
+            # Python's sum() gives exactly this; 3.12's compensated sum() can differ from it for more).
+            total = 0.0
+            for i, c in pairs:
+                total += c * v[i]
+            v[out] = const + total
+        return v
 
     def from_uniforms_batch(self, u: np.ndarray, relations_only: bool = False) -> np.ndarray:
         """`from_uniforms` for many faces at once: (N, streams) uniforms -> (N, measurements) values.
