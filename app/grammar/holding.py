@@ -186,7 +186,6 @@ class Holding:
         moving = [k for k, r in enumerate(self.relations) if not r.wrinkle and
                   ({*r.moved(), *(p for p, _ in r.follow)}) & outline]
         self._outline_ops = tuple(self.ops[k] for k in moving)
-        self.outline_reads = frozenset(p for k in moving for p in self.relations[k].points()) | outline
         # The few slots those ops read or move (and the points attached to them): all hold_outline gathers.
         touched = {j for op in self._outline_ops for j in _op_slots(op)}
         touched |= {k for j in touched for k, _ in self._deps.get(j, ())}
