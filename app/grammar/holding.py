@@ -266,11 +266,12 @@ class Holding:
             for k, w in deps.get(j, ()):
                 vals[k] += w * d
 
+        line = self._line
         for op in ops:
             kind, ia, ib = op[0], op[1], op[2]
             if kind == "line":
-                c = self._line(op, vals, scale, clear, shift)
-                if c > acted.get(op[11], 0.0):
+                c = line(op, vals, scale, clear, shift)
+                if c and c > acted.get(op[11], 0.0):  # c is 0 when clear, and never negative
                     acted[op[11]] = c
                 continue
             if kind == "order":
@@ -336,9 +337,12 @@ class Holding:
         u = vals[iu]
         n = len(line_u)
         i, t, beyond = -1, 0.0, 0.0
+        # The piece whose ends lie either side of u: each line point read once, compared in
+        # place (min and max as builtins cost more than the comparisons they make).
+        u1 = vals[line_u[0]]
         for j in range(n - 1):
-            u0, u1 = vals[line_u[j]], vals[line_u[j + 1]]
-            if min(u0, u1) <= u <= max(u0, u1) and u0 != u1:
+            u0, u1 = u1, vals[line_u[j + 1]]
+            if (u0 <= u <= u1 or u1 <= u <= u0) and u0 != u1:
                 i, t = j, (u - u0) / (u1 - u0)
                 break
         if i < 0:
