@@ -30,10 +30,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-import uvloop  # noqa: E402
-from fastapi import FastAPI  # noqa: E402
-from starlette.requests import Request  # noqa: E402
-from starlette.responses import Response  # noqa: E402
+import uvloop
+from fastapi import FastAPI
+from starlette.requests import Request
+from starlette.responses import Response
 
 COLD = "emotion=anger&intensity=70&seed={}"
 App = Callable[..., Awaitable[None]]
@@ -109,7 +109,7 @@ async def measure(runs: int, rounds: int) -> dict[str, list[float]]:
             "service /healthz": await median_us(service, "/healthz", lambda i: b"", runs),
             "service cache hit": await median_us(service, "/v1/faces.svg", lambda i: b"seed=1", runs),
             "service cold SVG": await median_us(service, "/v1/faces.svg",
-                                                lambda i: COLD.format(base + i).encode(), runs),
+                                                lambda i, base=base: COLD.format(base + i).encode(), runs),
             "parse + draw only": draw_only_us(runs, base + 10**9),
         }
         for name, us in results.items():

@@ -64,7 +64,7 @@ def create_app(config: Settings | None = None) -> FastAPI:
     service.on_render = metrics.rendered
     # /docs is served offline by app.web. FastAPI's own OpenTelemetry instrumentation is off: the
     # service reports through Prometheus (app.api.metrics) and JSON logs (app.api.observe), and
-    # the instrumentation's per-request checks cost about a tenth of a cached face's answer.
+    # the instrumentation's per-request checks took about 5 us of a cached face's 65 (in-process).
     app = FastAPI(title="facestim", version=__version__, docs_url=None, redoc_url=None,
                   openapi_url="/openapi.json", telemetry=TELEMETRY_OFF)
     app.openapi = document  # type: ignore[method-assign]
