@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from app.geometry.splines import to_bezier
-from app.render.paths import path_points, scene_beziers
+from app.render.paths import path_plan, path_points, path_points_into, scene_beziers
+from app.render.scene import Strokes
 from tests.render_fixtures import face_scene
 
 
@@ -31,3 +32,12 @@ def test_path_points_of_no_strokes() -> None:
     points, plan = path_points(())
     assert points.shape == (0, 2)
     assert plan.row_start.tolist() == [0]
+
+
+def test_path_points_into_is_the_sparse_product_bit_for_bit() -> None:
+    for seed in range(200):
+        strokes = Strokes.pack(face_scene(jitter=1.5, seed=seed).strokes)
+        plan = path_plan(strokes.layout.signature)
+        out = np.zeros(2 * plan.matrix.shape[0])
+        path_points_into(plan, strokes.points, out)
+        assert out.tobytes() == (plan.matrix @ strokes.points).tobytes()

@@ -10,6 +10,7 @@ from collections import Counter
 import numpy as np
 import pytest
 
+from app.render.numbers import fixed, fixed_cents
 from app.render.paths import path_points
 from app.render.scene import Circle, Scene, Stroke
 from app.render.svg import RenderOptions, _spell, crop_box, fixed_mm, render_svg, view_box
@@ -222,6 +223,12 @@ def test_number_writer_matches_scalar_formatting() -> None:
     assert text.split(" ")[1:] == [fixed_mm(v) for v in values]
     for number in text.split(" ")[1:]:
         assert re.fullmatch(NUM, number), number
+
+
+def test_cents_writer_is_fixed_as_bytes() -> None:
+    rng = np.random.default_rng(6)
+    for q in [*range(-30000, 30000), *rng.integers(-10**15, 10**15, 20000).tolist()]:
+        assert fixed_cents(q) == fixed(q, 2).encode(), q
 
 
 @pytest.mark.parametrize("bad", [float("nan"), float("inf"), 1000.0, -1e9])

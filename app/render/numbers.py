@@ -71,6 +71,19 @@ def fixed(q: int, decimals: int) -> str:
     return f"{sign}{whole}.{frac:0{decimals}d}".rstrip("0")
 
 
+# ".05", ".1", ... for 1..99 hundredths, b"" for none: `fixed(q, 2)` as bytes without its string work.
+_CENTS = (b"", *((b".%02d" % f).rstrip(b"0") for f in range(1, 100)))
+
+
+def fixed_cents(q: int) -> bytes:
+    """`fixed(q, 2)` as bytes (the view box's numbers, three per document)."""
+    if q < 0:
+        whole, frac = divmod(-q, 100)
+        return b"-%d%s" % (whole, _CENTS[frac])
+    whole, frac = divmod(q, 100)
+    return b"%d%s" % (whole, _CENTS[frac])
+
+
 def fixed_mm(value: float) -> str:
     """One coordinate as written in the SVG (the scalar twin of `spell`)."""
     return fixed(round(value * 100), 2)
@@ -104,4 +117,20 @@ def runs_prefix(prefixes: list[np.ndarray]) -> np.ndarray:
 def spell_runs(values: list[np.ndarray], prefix: np.ndarray) -> list[bytes]:
     """Each run of values spelled as `spell` does, all in one pass; `prefix` from `runs_prefix`
     (no run's prefix may be 0x03)."""
-    return spell(np.concatenate([part for v in values for part in (v, _CUT_VALUE)]), prefix).split(_CUT)[:-1]
+    return spell_laid_out(np.concatenate([part for v in values for part in (v, _CUT_VALUE)]), prefix)
+
+
+def runs_slices(sizes: tuple[int, ...]) -> tuple[int, tuple[slice, ...]]:
+    """Where runs of these sizes lie in one array laid out for `spell_laid_out` (each run followed
+    by one 0 that marks its end), and the array's length: a writer fills a zeroed array in place
+    instead of concatenating its runs."""
+    slices, start = [], 0
+    for size in sizes:
+        slices.append(slice(start, start + size))
+        start += size + 1
+    return start, tuple(slices)
+
+
+def spell_laid_out(values: np.ndarray, prefix: np.ndarray) -> list[bytes]:
+    """`spell_runs` of runs already laid out as `runs_slices` places them (the 0s between them included)."""
+    return spell(values, prefix).split(_CUT)[:-1]

@@ -16,6 +16,11 @@ from itertools import pairwise
 import numpy as np
 from scipy import sparse
 
+try:  # the routine csr_array @ ndarray runs, without its dispatch (several us for a face)
+    from scipy.sparse._sparsetools import csr_matvecs as _csr_matvecs
+except ImportError:  # pragma: no cover - a SciPy that moved it: the public product
+    _csr_matvecs = None
+
 from app.geometry.splines import bezier_matrix
 from app.render.scene import Scene, Stroke, Strokes
 
@@ -72,6 +77,18 @@ def path_points(strokes: Sequence[Stroke]) -> tuple[np.ndarray, PathPlan]:
     if not len(packed):
         return np.zeros((0, 2)), plan
     return plan.matrix @ packed.points, plan
+
+
+def path_points_into(plan: PathPlan, points: np.ndarray, out: np.ndarray) -> None:
+    """`plan.matrix @ points` (points (n, 2)) written into `out`, a C-contiguous float64 run of
+    zeros of 2 * rows: the same CSR routine as the public product, so the same sums bit for bit."""
+    matrix = plan.matrix
+    rows, columns = matrix.shape
+    x = np.ascontiguousarray(points, dtype=np.float64)
+    if _csr_matvecs is None or x.shape != (columns, 2):
+        out[:] = (matrix @ x).reshape(-1)
+        return
+    _csr_matvecs(rows, columns, 2, matrix.indptr, matrix.indices, matrix.data, x.reshape(-1), out)
 
 
 def scene_beziers(scene: Scene) -> list[np.ndarray]:

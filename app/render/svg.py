@@ -41,15 +41,16 @@ from __future__ import annotations
 import hashlib
 import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
 
-from app.geometry.box import Box, bounds
-from app.render.numbers import fixed, fixed_mm, runs_prefix, spell_runs
+from app.geometry.box import Box, bounds, edges
+from app.render.numbers import fixed, fixed_cents, fixed_mm, runs_prefix, runs_slices, spell_laid_out
 from app.render.numbers import spell as _spell
 from app.render.options import RenderOptions
-from app.render.paths import path_points
+from app.render.paths import path_points, path_points_into
 from app.render.scene import Scene, Stroke, StrokeLayout, Strokes
 from app.render.stroke_markup import PATH_START, layout_plan, markup, width_groups
 
@@ -59,12 +60,17 @@ __all__ = ["RenderOptions", "clip_data", "crop_box", "fixed", "fixed_mm", "path_
 
 def _view_box(box: Box, padding: float) -> tuple[int, int, int]:
     """(x, y, side) in 0.01 mm: a square centred on the box, rounded outwards to contain it."""
-    half = max(box.width, box.height) * (0.5 + padding)
-    cx, cy = (box.x0 + box.x1) / 2, (box.y0 + box.y1) / 2
+    return _view_box_of(box.x0, box.y0, box.x1, box.y1, padding)
+
+
+def _view_box_of(x0: float, y0: float, x1: float, y1: float, padding: float) -> tuple[int, int, int]:
+    """`_view_box` of the box with these edges (the writer's own crop box is never made a Box)."""
+    half = max(x1 - x0, y1 - y0) * (0.5 + padding)
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
     # Rounding to 1e-6 first keeps float noise (-920.0000000001) from widening the box.
-    x0, y0 = math.floor(round((cx - half) * 100, 6)), math.floor(round((cy - half) * 100, 6))
-    x1, y1 = math.ceil(round((cx + half) * 100, 6)), math.ceil(round((cy + half) * 100, 6))
-    return x0, y0, max(x1 - x0, y1 - y0)
+    left, top = math.floor(round((cx - half) * 100, 6)), math.floor(round((cy - half) * 100, 6))
+    right, bottom = math.ceil(round((cx + half) * 100, 6)), math.ceil(round((cy + half) * 100, 6))
+    return left, top, max(right - left, bottom - top)
 
 
 def _crop_box(scene: Scene, crop: str, points: np.ndarray) -> Box:
@@ -110,23 +116,35 @@ def _outline_numbers(outline: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return values, _clip_prefix(values.size)
 
 
+@dataclass(frozen=True)
+class _NumbersPlan:
+    """How a document's numbers are spelled in one pass, in three runs laid out in one array (see
+    `runs_slices`) - the strokes' path points, the clip outlines, each circle's centre and radius."""
+
+    prefix: np.ndarray  # every number's prefix, as `runs_prefix`
+    clip_rows: np.ndarray  # the rows of the outlines' stacked Bezier points that are written
+    size: int  # the array's length
+    points: slice  # where each run lies in it
+    outlines: slice
+    circles: slice
+
+
 @lru_cache(maxsize=256)
-def _numbers_plan(layout: StrokeLayout, outlines: tuple[int, ...], circles: int) -> tuple[np.ndarray, np.ndarray]:
-    """How a document's numbers are spelled in one pass, in three runs - the strokes' path points,
-    the clip outlines (segments per outline given), each circle's centre and radius: the prefix of
-    every number, and the rows of the outlines' stacked Bezier points that are written."""
+def _numbers_plan(layout: StrokeLayout, outlines: tuple[int, ...], circles: int) -> _NumbersPlan:
+    """The plan for strokes of this layout, clip outlines of these segment counts and `circles` circles."""
     rows = [4 * sum(outlines[:k]) + _outline_rows(n) for k, n in enumerate(outlines)]
     clip_prefix = [_clip_prefix(2 * len(r)) for r in rows]
-    prefix = runs_prefix([layout_plan(layout)[1], np.concatenate([np.zeros(0, np.uint8), *clip_prefix]),
-                          np.full(3 * circles, ord(" "), dtype=np.uint8)])
+    runs = [layout_plan(layout)[1], np.concatenate([np.zeros(0, np.uint8), *clip_prefix]),
+            np.full(3 * circles, ord(" "), dtype=np.uint8)]
     clip_rows = np.concatenate([np.zeros(0, np.intp), *rows])
     clip_rows.setflags(write=False)
-    return prefix, clip_rows
+    size, (points, clips, discs) = runs_slices(tuple(len(r) for r in runs))
+    return _NumbersPlan(runs_prefix(runs), clip_rows, size, points, clips, discs)
 
 
 def _clip_path(spelled: bytes) -> tuple[bytes, bytes]:
-    """(id, <clipPath> element) of a spelled closed outline."""
-    d = spelled + b"Z"
+    """(id, <clipPath> element) of a spelled closed outline, its leading "M" left off."""
+    d = b"M%sZ" % spelled
     ident = b"k" + hashlib.blake2b(d, digest_size=6).hexdigest().encode()
     return ident, b'<clipPath id="%s"><path d="%s"/></clipPath>' % (ident, d)
 
@@ -140,24 +158,38 @@ _LINES_OPEN = b'<g fill="none" stroke="%s" stroke-linecap="round" stroke-linejoi
 def render_svg(scene: Scene, options: RenderOptions = RenderOptions()) -> bytes:
     """The scene as an SVG document of options.size px square."""
     strokes = Strokes.pack(scene.strokes)
-    plan, prefix = layout_plan(strokes.layout)
-    points = plan.matrix @ strokes.points if len(strokes) else np.zeros((0, 2))
-    box = _crop_box(scene, options.crop, points)
-    x, y, side = (fixed(v, 2).encode() for v in _view_box(box, options.padding))
+    line_width = options.line_width
+    shown = [c for c in scene.circles if c.width * line_width > 0 and c.radius > 0]
+    clipped = [c for c in shown if c.filled and c.clip is not None]
+    # Every number of the document in one spelling pass: strokes, clip outlines, circles, each
+    # run written straight into its place in one array.
+    plan = _numbers_plan(strokes.layout, tuple(len(c.clip) for c in clipped), len(shown))
+    values = np.zeros(plan.size)
+    points = values[plan.points].reshape(-1, 2)
+    if len(strokes):
+        path_points_into(layout_plan(strokes.layout)[0], strokes.points, values[plan.points])
+    if clipped:
+        outlines = np.concatenate([c.clip.reshape(-1, 2) for c in clipped], dtype=np.float64)
+        # Every row is in range, so "clip" only spares take the buffer "raise" copies out through.
+        outlines.take(plan.clip_rows, axis=0, out=values[plan.outlines].reshape(-1, 2), mode="clip")
+    if shown:
+        values[plan.circles] = [v for c in shown for v in (*c.center, c.radius)]
+    if options.crop == "face":
+        box = scene.face
+        x, y, side = map(fixed_cents, _view_box_of(box.x0, box.y0, box.x1, box.y1, options.padding))
+    else:
+        head = scene.head
+        x0, y0, x1, y1 = edges(points) if len(points) else (head.x0, head.y0, head.x1, head.y1)
+        # The head frame's union with the strokes' bounds, as `bounds(points, scene.head)` makes it.
+        x, y, side = map(fixed_cents, _view_box_of(min(head.x0, x0), min(head.y0, y0), max(head.x1, x1),
+                                                   max(head.y1, y1), options.padding))
+    paths, clip_text, circle_text = spell_laid_out(values, plan.prefix)
     colour = options.stroke.encode()
     parts = [_SVG_OPEN % (options.size, options.size, x, y, side, side)]
     if options.background is not None:
         parts.append(_RECT % (x, y, side, side, options.background.encode()))
-    shown = [c for c in scene.circles if c.width * options.line_width > 0 and c.radius > 0]
-    clipped = [c for c in shown if c.filled and c.clip is not None]
-    # Every number of the document in one spelling pass: strokes, clip outlines, circles.
-    prefix, clip_rows = _numbers_plan(strokes.layout, tuple(len(c.clip) for c in clipped), len(shown))
-    outlines = (np.concatenate([c.clip.reshape(-1, 2) for c in clipped]).take(clip_rows, axis=0).reshape(-1)
-                if clipped else np.zeros(0))
-    centres = np.array([v for c in shown for v in (*c.center, c.radius)], dtype=np.float64)
-    paths, clip_text, circle_text = spell_runs([points.reshape(-1), outlines, centres], prefix)
-    lines = markup(width_groups(strokes.layout, strokes.widths, options.line_width), paths)
-    ids = {id(c): _clip_path(b"M" + text) for c, text in zip(clipped, clip_text.split(b"M")[1:], strict=True)}
+    lines = markup(width_groups(strokes.layout, strokes.widths, line_width), paths)
+    ids = {id(c): _clip_path(text) for c, text in zip(clipped, clip_text.split(b"M")[1:], strict=True)}
     numbers = circle_text.split(b" ")[1:]
     filled, clips = [], {}
     for k, c in enumerate(shown):
@@ -171,7 +203,7 @@ def render_svg(scene: Scene, options: RenderOptions = RenderOptions()) -> bytes:
             else:
                 filled.append(circle + b"/>")
         else:
-            w = c.width * options.line_width
+            w = c.width * line_width
             lines.append(circle + b' stroke-width="%s"/>' % fixed(max(round(w * 1000), 1), 3).encode())
     if lines:
         parts += (_LINES_OPEN % colour, *lines, b"</g>")
@@ -207,5 +239,5 @@ def clip_data(outline: np.ndarray) -> bytes:
 
 def view_box_text(box: Box, padding: float) -> tuple[bytes, bytes, bytes]:
     """x, y and side of the viewBox render_svg writes for a crop box."""
-    x, y, side = (fixed(v, 2).encode() for v in _view_box(box, padding))
+    x, y, side = map(fixed_cents, _view_box(box, padding))
     return x, y, side
