@@ -33,6 +33,7 @@ class _Drawing:
     layout: StrokeLayout
     index: np.ndarray
     pupils: tuple[tuple[str, int, str], ...]
+    eyes: np.ndarray  # (pupils, 4): each pupil's eye's (en, ps, ex, pi), for its clip outline
 
 
 @lru_cache(maxsize=256)
@@ -43,7 +44,9 @@ def _drawing(names: tuple[str, ...]) -> _Drawing:
                            tuple(len(c.index) for c in lines))
     index = np.concatenate([np.zeros(0, np.intp), *(c.index for c in lines)])
     pupils = tuple((c.name, int(c.index[0]), c.name.removeprefix("pupil")) for c in curves if c.kind == "pupil")
-    return _Drawing(layout, index, pupils)
+    eyes = np.array([_eye_points(side) for _, _, side in pupils], dtype=np.intp).reshape(-1, 4)
+    eyes.setflags(write=False)
+    return _Drawing(layout, index, pupils, eyes)
 
 
 # Derivations that draw nothing at random hand out the same curve list every time
@@ -80,9 +83,11 @@ def _eye_points(side: str) -> np.ndarray:
     return np.array([index[f"{p}{side}"] for p in ("en", "ps", "ex", "pi")], dtype=np.intp)
 
 
-def _eye_opening(face: ExpressedFace, side: str) -> np.ndarray:
-    """The closed outline between the eye's upper and lower curves (en -> ex -> en)."""
-    return np.einsum("skn,nd->skd", _eye_outline_matrix(), face.points.take(_eye_points(side), axis=0))
+def _eye_openings(face: ExpressedFace, eyes: np.ndarray) -> np.ndarray:
+    """The closed outline between each eye's upper and lower curves (en -> ex -> en), the eyes
+    given as rows of `eyes`, in one product (an eye's own product, "skn,nd->skd", sums each
+    number over n in the same order: the same outline to the bit)."""
+    return np.einsum("skn,end->eskd", _eye_outline_matrix(), face.points.take(eyes, axis=0))
 
 
 @lru_cache(maxsize=1)
@@ -97,8 +102,10 @@ def depict(face: ExpressedFace, frame: Frame) -> Scene:
                       tuple(map(widths.__getitem__, drawing.layout.names)))
     radius = face.identity.measurements["pupil_radius"]
     circles = []
-    for name, point, side in drawing.pupils:
-        x, y = face.points[point].tolist()
-        circles.append(Circle(name, (x, y), radius, True, widths[name], _eye_opening(face, side)))
+    if drawing.pupils:
+        openings = _eye_openings(face, drawing.eyes)
+        for k, (name, point, _) in enumerate(drawing.pupils):
+            x, y = face.points[point].tolist()
+            circles.append(Circle(name, (x, y), radius, True, widths[name], openings[k]))
     face_box = bounds(face.points.take(_feature_points(), axis=0), frame.face)
     return Scene(strokes, tuple(circles), frame.head, face_box)

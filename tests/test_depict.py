@@ -3,10 +3,12 @@ clipped to the eye, one frame per identity."""
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 
-from app.depict import depict
+from app.depict import _eye_openings, _eye_outline_matrix, depict
 from app.geometry.splines import to_bezier
 from app.grammar.emotions import emotion_catalogue
 from app.grammar.expression import ExpressedFace, ExpressionSpec, express
@@ -127,6 +129,17 @@ def test_pupil_clip_is_the_closed_eye_opening(rs_id: str, emotion: str, identity
         upper = to_bezier(face.points[face.curve(f"eye_upper{side}").index], False)
         lower = to_bezier(face.points[face.curve(f"eye_lower{side}").index], False)
         np.testing.assert_allclose(clip, np.concatenate([upper, lower[::-1, ::-1]]), atol=1e-9)
+
+
+def test_both_eyes_in_one_product_are_each_eyes_own_product_to_the_bit() -> None:
+    rng = np.random.default_rng(8)
+    matrix = _eye_outline_matrix()
+    for _ in range(5000):
+        eyes = rng.normal(0, 50, (2, 4, 2)) * rng.uniform(0.01, 10)
+        face = SimpleNamespace(points=eyes.reshape(8, 2))
+        both = _eye_openings(face, np.arange(8).reshape(2, 4))
+        for k in range(2):
+            assert both[k].tobytes() == np.einsum("skn,nd->skd", matrix, eyes[k]).tobytes()
 
 
 @pytest.mark.parametrize(("rs_id", "emotion"), CASES)
