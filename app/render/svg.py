@@ -163,7 +163,7 @@ def render_svg(scene: Scene, options: RenderOptions = RenderOptions()) -> bytes:
     clipped = [c for c in shown if c.filled and c.clip is not None]
     # Every number of the document in one spelling pass: strokes, clip outlines, circles, each
     # run written straight into its place in one array.
-    plan = _numbers_plan(strokes.layout, tuple(len(c.clip) for c in clipped), len(shown))
+    plan = _numbers_plan(strokes.layout, tuple([len(c.clip) for c in clipped]), len(shown))
     values = np.zeros(plan.size)
     points = values[plan.points].reshape(-1, 2)
     if len(strokes):
@@ -189,15 +189,15 @@ def render_svg(scene: Scene, options: RenderOptions = RenderOptions()) -> bytes:
     if options.background is not None:
         parts.append(_RECT % (x, y, side, side, options.background.encode()))
     lines = markup(width_groups(strokes.layout, strokes.widths, line_width), paths)
-    ids = {id(c): _clip_path(text) for c, text in zip(clipped, clip_text.split(b"M")[1:], strict=True)}
+    outline_texts = iter(clip_text.split(b"M")[1:])  # one per clipped circle, in order
     numbers = circle_text.split(b" ")[1:]
     filled, clips = [], {}
     for k, c in enumerate(shown):
         circle = _CIRCLE % tuple(numbers[3 * k:3 * k + 3])
         if c.filled:
             # A pupil is a disc of its anthropometric radius, whatever the line width.
-            if id(c) in ids:
-                ident, element = ids[id(c)]
+            if c.clip is not None:
+                ident, element = _clip_path(next(outline_texts))
                 clips[ident] = element
                 filled.append(circle + b' clip-path="url(#%s)"/>' % ident)
             else:
