@@ -10,7 +10,7 @@ from collections import Counter
 import numpy as np
 import pytest
 
-from app.render.numbers import fixed, fixed_cents
+from app.render.numbers import fixed, fixed_cents, runs_prefix, spell_runs
 from app.render.paths import path_points
 from app.render.scene import Circle, Scene, Stroke
 from app.render.svg import RenderOptions, _spell, crop_box, fixed_mm, render_svg, view_box
@@ -223,6 +223,15 @@ def test_number_writer_matches_scalar_formatting() -> None:
     assert text.split(" ")[1:] == [fixed_mm(v) for v in values]
     for number in text.split(" ")[1:]:
         assert re.fullmatch(NUM, number), number
+
+
+def test_runs_spelled_in_one_pass_are_each_run_spelled_alone() -> None:
+    rng = np.random.default_rng(7)
+    for sizes in [(0,), (5,), (0, 3), (4, 0, 6), (1, 1, 0, 0, 9)]:
+        runs = [np.round(rng.uniform(-999.99, 999.99, n), 3) for n in sizes]
+        prefixes = [rng.choice(np.frombuffer(b" ,CM\x01", np.uint8), n) for n in sizes]
+        alone = [_spell(r, p) for r, p in zip(runs, prefixes, strict=True)]
+        assert spell_runs(runs, runs_prefix(prefixes)) == alone
 
 
 def test_cents_writer_is_fixed_as_bytes() -> None:

@@ -15,8 +15,9 @@ from __future__ import annotations
 import numpy as np
 
 LIMIT_MM = 999.99  # coordinates are spelled with at most 3 integer digits
-# Between two runs: a 0 after the prefix 0x03, spelled b"\x030" (no run's prefix is 0x03).
-_CUT_VALUE, _CUT_PREFIX, _CUT = np.zeros(1), np.full(1, 3, dtype=np.uint8), b"\x030"
+# Between two runs: a 0 after the prefix 0x03, spelled b"\x030" (no run's prefix is 0x03, and
+# no number spells it).
+_CUT_VALUE, _CUT_PREFIX, _CUT = np.zeros(1), np.full(1, 3, dtype=np.uint8), b"\x03"
 
 
 def _digit_table() -> np.ndarray:
@@ -133,4 +134,7 @@ def runs_slices(sizes: tuple[int, ...]) -> tuple[int, tuple[slice, ...]]:
 
 def spell_laid_out(values: np.ndarray, prefix: np.ndarray) -> list[bytes]:
     """`spell_runs` of runs already laid out as `runs_slices` places them (the 0s between them included)."""
-    return spell(values, prefix).split(_CUT)[:-1]
+    # Split on the cut's one-byte prefix (a search for two bytes costs more than the whole split),
+    # then drop the 0 it leaves at the start of every run but the first.
+    runs = spell(values, prefix).split(_CUT)
+    return [runs[0], *(run[1:] for run in runs[1:-1])] if len(runs) > 1 else []
