@@ -33,7 +33,8 @@ Speed: a face has ~1,000 coordinates. They are spelled by NumPy in one pass
 (`app.render.numbers`), and what the strokes' markup depends on apart from their points (which
 rows are written in what order, the byte before each number, the width groups' tags) is
 planned once per stroke layout and widths (`app.render.stroke_markup`), so a face's strokes
-cost one sparse product, their share of one spelling pass, a split and a join per width group.
+cost one sparse product (written straight into the array the document's numbers are spelled
+from), their share of one spelling pass, a split and a join per width group.
 """
 
 from __future__ import annotations
@@ -170,7 +171,7 @@ def render_svg(scene: Scene, options: RenderOptions = RenderOptions()) -> bytes:
         path_points_into(layout_plan(strokes.layout)[0], strokes.points, values[plan.points])
     if clipped:
         outlines = np.concatenate([c.clip.reshape(-1, 2) for c in clipped], dtype=np.float64)
-        # Every row is in range, so "clip" only spares take the buffer "raise" copies out through.
+        # The rows are all in range: mode "clip" only spares the copy of `out` that "raise" makes.
         outlines.take(plan.clip_rows, axis=0, out=values[plan.outlines].reshape(-1, 2), mode="clip")
     if shown:
         values[plan.circles] = [v for c in shown for v in (*c.center, c.radius)]
