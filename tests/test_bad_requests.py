@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
+import tempfile
 
 import pytest
 from fastapi.testclient import TestClient
@@ -242,3 +246,14 @@ def test_unsatisfiable_design_is_a_problem(client: TestClient) -> None:
     r = client.post("/v1/forms", content=json.dumps(spec), headers={"Content-Type": "application/json"})  # two anger items can never be apart
     assert r.status_code == 422 and r.json()["type"].endswith("unsatisfiable-design")
     assert "no_same_emotion_adjacent" in r.json()["detail"]
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_a_405_lists_its_methods_in_one_order_in_every_process(seed: int) -> None:
+    # Starlette joins a route's methods from a set; its order follows the process's string hashing.
+    code = ("from fastapi.testclient import TestClient; from app.api.app import create_app; "
+            "r = TestClient(create_app()).delete('/v1/faces.svg'); "
+            "print(r.headers['allow'] + '|' + r.json()['allowed'])")
+    env = {**os.environ, "PYTHONHASHSEED": str(seed), "FACESTIM_DATA_DIR": tempfile.mkdtemp()}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
+    assert out.stdout.strip().splitlines()[-1] == "GET, HEAD|GET, HEAD"

@@ -139,10 +139,28 @@ def _http_problem(status: int, detail: str | None, headers: dict[str, str] | Non
     if status == 404:
         detail = "no such resource; see /openapi.yaml or /docs for the endpoints"
     elif status == 405:
-        allowed = (headers or {}).get("allow") or (headers or {}).get("Allow") or ""
+        given = _header(headers, "allow")
+        allowed = _allow(given) if given else ""
+        headers = {k: v for k, v in (headers or {}).items() if k.lower() != "allow"}
+        if allowed:
+            headers["Allow"] = allowed
         detail = f"method not allowed here; allowed: {allowed}" if allowed else "method not allowed here"
         issues = (Issue("method", detail, allowed=allowed or None),)
     return Problem(status, "about:blank", phrase, issues, detail, dict(headers or {}))
+
+
+_METHODS = ("GET", "HEAD", "POST", "PUT", "PATCH", "DELETE", "OPTIONS")
+
+
+def _header(headers: dict[str, str] | None, name: str) -> str | None:
+    return next((v for k, v in (headers or {}).items() if k.lower() == name), None)
+
+
+def _allow(value: str) -> str:
+    """A 405's methods in one order: Starlette joins a route's methods from a set, whose order
+    changes from process to process with string hashing, so one answer would vary between workers."""
+    methods = {m.strip().upper() for m in value.split(",") if m.strip()}
+    return ", ".join(sorted(methods, key=lambda m: (_METHODS.index(m) if m in _METHODS else len(_METHODS), m)))
 
 
 def _location(loc: Sequence[Any]) -> str:
