@@ -123,6 +123,35 @@ def test_a_huge_header_is_a_431(server: Server) -> None:
     assert status == 431 and problem["type"].endswith("headers-too-large")
 
 
+@pytest.mark.parametrize("body_bytes", [16_500, 200_000, 1_000_000])
+def test_a_body_sent_with_its_headers_is_not_counted_as_headers(server: Server, body_bytes: int) -> None:
+    """curl and urllib write a small upload's headers and body at once: only the head counts toward 431."""
+    body = b'{"versions":2' + b" " * (body_bytes - 14) + b"}"
+    head = (b"POST /v1/forms?format=answer-key HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+            b"Connection: close\r\nContent-Length: " + str(len(body)).encode() + b"\r\n\r\n")
+    response = raw(server.port, head + body)
+    assert response.startswith(b"HTTP/1.1 200 "), response[:400]
+    assert json.loads(response.partition(b"\r\n\r\n")[2])["spec"]["versions"] == 2
+
+
+@pytest.mark.parametrize("pieces", [1, 2, 7, 40])
+def test_a_head_over_the_bound_is_a_431_however_it_is_split(server: Server, pieces: int) -> None:
+    """The head's end may straddle two reads; a head over the bound is refused in any number of reads."""
+    request = b"GET /healthz HTTP/1.1\r\nHost: x\r\nX-Big: " + b"a" * 17_000 + b"\r\n\r\n"
+    cut = [len(request) * k // pieces for k in range(pieces + 1)]
+    status, problem = status_and_problem(raw(server.port, *(request[a:b] for a, b in zip(cut, cut[1:])),
+                                             pause=0.01))
+    assert status == 431 and problem["type"].endswith("headers-too-large")
+
+
+def test_keep_alive_requests_each_get_the_whole_head_bound(server: Server) -> None:
+    """Requests on one connection are bounded one by one: many small heads add up to no 431."""
+    one = b"GET /healthz HTTP/1.1\r\nHost: x\r\nX-Pad: " + b"p" * 9_000 + b"\r\n\r\n"
+    response = raw(server.port, one, one, one + b"", b"GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n",
+                   pause=0.05)
+    assert response.count(b"HTTP/1.1 200 ") == 4, response[:600]
+
+
 def test_a_body_that_never_arrives_is_a_408(server: Server) -> None:
     head = (b"POST /v1/forms HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
             b"Content-Length: 1000\r\n\r\n{\"versions\":")

@@ -52,6 +52,7 @@ class GuardedProtocol(HttpToolsProtocol):
         self._header_timer: TimerHandle | None = None
         self._body_timer: TimerHandle | None = None
         self._header_bytes = 0
+        self._tail = b""
         self._in_headers = False
 
     # -- the deadlines ---------------------------------------------------------------------
@@ -101,17 +102,28 @@ class GuardedProtocol(HttpToolsProtocol):
 
     def data_received(self, data: bytes) -> None:
         if self._in_headers:
-            self._header_bytes += len(data)
+            self._header_bytes += self._head_part(data)
             if self._header_bytes > self.max_header_bytes:
                 self._refuse(431, "headers-too-large", f"the request's head is larger than {self.max_header_bytes} "
                              "bytes", "headers", f"at most {self.max_header_bytes} bytes of request line and headers")
                 return
         super().data_received(data)
 
+    def _head_part(self, data: bytes) -> int:
+        """How many of `data`'s bytes belong to the request's head: a client may send its body in the
+        same write as its headers (curl and urllib do for small uploads), and those bytes are the
+        body's, bounded by the body's own limit. The blank line ending the head may straddle reads,
+        so the last three bytes read are kept to find it."""
+        seen = self._tail + data
+        end = seen.find(b"\r\n\r\n")
+        self._tail = seen[-3:]
+        return len(data) if end < 0 else max(0, end + 4 - (len(seen) - len(data)))
+
     def on_message_begin(self) -> None:
+        # The count is not reset here: the read that begins a message was counted before the
+        # parser saw it (a fresh connection's first head sent in one read is bounded so).
         super().on_message_begin()
         self._in_headers = True
-        self._header_bytes = 0
         self._arm_headers()
 
     def on_headers_complete(self) -> None:
@@ -127,6 +139,8 @@ class GuardedProtocol(HttpToolsProtocol):
         if self._body_timer is not None:
             self._body_timer.cancel()
             self._body_timer = None
+        # What the connection sends next is the next request's head.
+        self._in_headers, self._header_bytes, self._tail = True, 0, b""
         super().on_message_complete()
 
     def send_400_response(self, msg: str) -> None:
