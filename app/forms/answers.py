@@ -33,10 +33,13 @@ _ALIASES: dict[str, tuple[str, ...]] = {
     "answer": ("answer", "response", "choice"),
 }
 _COLUMN = {alias: name for name, aliases in _ALIASES.items() for alias in aliases}
-_SEXES = {"f": "female", "female": "female", "woman": "female", "feminino": "female", "mulher": "female",
-          "m": "male", "male": "male", "man": "male", "masculino": "male", "homem": "male"}
 AGE_RANGE = (0, 130)
 UNSPECIFIED = "unspecified"
+# "unspecified" is a participant's "prefer not to say" (the study export writes it so); it reads as a
+# blank cell does. Any other text is "other".
+_SEXES = {"f": "female", "female": "female", "woman": "female", "feminino": "female", "mulher": "female",
+          "m": "male", "male": "male", "man": "male", "masculino": "male", "homem": "male",
+          "other": "other", UNSPECIFIED: UNSPECIFIED, "prefer not to say": UNSPECIFIED}
 
 
 class AnswerFormatError(InputError):

@@ -50,9 +50,9 @@ def answer_rows(settings: StudySettings, given: Iterable[tuple[Session, list[Ans
     questions = [q.id for q in settings.demographics.questions]
     for session, answers in given:
         demographics = session.demographics or {}
-        sex = demographics.get("sex")
+        # "unspecified" is the participant's "prefer not to say", kept apart from a skipped question (blank).
         person = {"respondent": session.respondent, "age": demographics.get("age"),
-                  "sex": None if sex == "unspecified" else sex, "version": session.version,
+                  "sex": demographics.get("sex"), "version": session.version,
                   **{f"q_{q}": demographics.get(q) for q in questions}}
         for a in answers:
             status = a.answer if a.answer in (DONT_KNOW, TIMEOUT) else "answered"

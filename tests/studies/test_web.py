@@ -36,11 +36,14 @@ def run_participant(client, study, rng: random.Random, age: int, sex: str) -> li
 def test_export_is_what_was_clicked_and_reads_as_the_analysis_input(client) -> None:
     study = create(client, spec=SMALL_SPEC, assignment="round-robin")
     rng = random.Random(7)
-    clicked = {f"P000{n}": run_participant(client, study, rng, 20 + n, ("female", "male")[n % 2]) for n in (1, 2, 3)}
+    sexes = ("female", "male", "other", "unspecified")
+    clicked = {f"P000{n}": run_participant(client, study, rng, 20 + n, sexes[n - 1]) for n in (1, 2, 3, 4)}
     rows = export_rows(client, study)
     assert [(r["respondent"], int(r["position"]), r["answer"], int(r["response_ms"])) for r in rows] == [
         (who, p, a, ms) for who, given in clicked.items() for p, a, ms in given]
-    assert [r["version"] for r in rows if r["position"] == "1"] == ["1", "2", "3"]  # round robin
+    # Each answer as given: "prefer not to say" is not a skipped question.
+    assert [r["sex"] for r in rows if r["position"] == "1"] == list(sexes)
+    assert [r["version"] for r in rows if r["position"] == "1"] == ["1", "2", "3", "1"]  # round robin
     assert {r["status"] for r in rows} == {"answered"}
     assert all(r["answered_at"].endswith("Z") for r in rows)
     # The export is the input format of POST /v1/analysis, and gives the study's own analysis.
@@ -50,7 +53,8 @@ def test_export_is_what_was_clicked_and_reads_as_the_analysis_input(client) -> N
     live = client.get(f"/v1/studies/{study['id']}/analysis", headers=admin)
     assert offline.status_code == live.status_code == 200
     assert offline.json() == live.json()
-    assert live.json()["counts"]["respondents"] == 3 and live.json()["counts"]["rejected_rows"] == 0
+    assert live.json()["counts"]["respondents"] == 4 and live.json()["counts"]["rejected_rows"] == 0
+    assert live.json()["sexes"] == list(sexes)
 
 
 def _strings(doc: object) -> list[str]:
