@@ -3031,14 +3031,14 @@ components:
       properties:
         min:
           default: 25
-          description: lowest intensity (percent)
+          description: "lowest intensity (percent, 1-100)"
           maximum: 100
           minimum: 0
           title: Min
           type: integer
         max:
           default: 100
-          description: highest intensity (percent)
+          description: "highest intensity (percent, 1-100)"
           maximum: 100
           minimum: 0
           title: Max

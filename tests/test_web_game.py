@@ -91,7 +91,7 @@ def test_the_draw_needs_the_secret() -> None:
 
 
 @settings(max_examples=60, deadline=None)
-@given(rounds=st.integers(1, MAX_ROUNDS), low=st.integers(0, 100), span=st.integers(0, 100), seed=st.text(
+@given(rounds=st.integers(1, MAX_ROUNDS), low=st.integers(1, 100), span=st.integers(0, 100), seed=st.text(
     st.characters(min_codepoint=32, max_codepoint=126), min_size=1, max_size=64))
 def test_draws_are_balanced_bounded_and_never_repeat_an_emotion(rounds: int, low: int, span: int, seed: str) -> None:
     high = min(100, low + span)
@@ -126,6 +126,8 @@ def test_study_stimulus_tokens_do_not_open_as_answers(client) -> None:
     ("/v1/game/rounds", {"rounds": True}, 422, "rounds"),
     ("/v1/game/rounds", {"intensity": {"min": 80, "max": 20}}, 422, "intensity"),
     ("/v1/game/rounds", {"intensity": {"min": -1}}, 422, "intensity.min"),
+    ("/v1/game/rounds", {"intensity": {"min": 0}}, 422, "intensity.min"),
+    ("/v1/game/rounds", {"intensity": {"min": 0, "max": 0}}, 422, "intensity.min"),
     ("/v1/game/rounds", {"intensity": {"max": 100.5}}, 422, "intensity.max"),
     ("/v1/game/rounds", {"seed": -1}, 422, "body"),
     ("/v1/game/rounds", {"seed": "x" * 65}, 422, "body"),

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from fastapi import FastAPI, Request
-from pydantic import BaseModel, ConfigDict, Field, StrictInt, StrictStr, model_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictInt, StrictStr, field_validator, model_validator
 from starlette.responses import Response
 
 from app.api.json_body import read_model
@@ -57,8 +57,18 @@ class IntensityRange(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
 
-    min: int = Field(25, ge=0, le=100, description="lowest intensity (percent)")
-    max: int = Field(100, ge=0, le=100, description="highest intensity (percent)")
+    min: int = Field(25, ge=0, le=100, description="lowest intensity (percent, 1-100)")
+    max: int = Field(100, ge=0, le=100, description="highest intensity (percent, 1-100)")
+
+    @field_validator("min", "max")
+    @classmethod
+    def _drawn(cls, value: int) -> int:
+        # At 0% every emotion is the neutral face, byte for byte: a round would score the face it
+        # cannot show. 1% already differs from neutral in every face.
+        if value == 0:
+            raise ValueError("intensity 0 draws every emotion as the neutral face, which the round would then "
+                             "score as that emotion; allowed: 1-100")
+        return value
 
     @model_validator(mode="after")
     def _ordered(self) -> IntensityRange:
