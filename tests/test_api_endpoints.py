@@ -18,6 +18,7 @@ from app.config import Settings
 from app.forms import FormSet
 from app.grammar.expression import ExpressionSpec, express, transition
 from app.grammar.identity import build_identity
+from app.padding import unpadded
 from app.render.png import render_png
 from app.render.svg import fixed_mm
 from app.request import FaceRequest, TransitionRequest
@@ -90,12 +91,17 @@ def test_zip_streams_and_opens(client: TestClient) -> None:
     key = json.loads(archive.read("researcher/answer_key.json"))
     for row in key["items"][:3]:
         png = archive.read("experiment/" + row["stimulus_file"])
-        assert png == client.get(row["readable_url"]).content
+        # The participant's copy is the opaque URL's (padded, app.padding); less the padding, the readable face.
         assert png == client.get(row["stimulus_url"]).content
+        assert unpadded(png, "png") == client.get(row["readable_url"]).content != png
+    for suffix in (".png", ".svg"):  # a participant's folder: one file size, whatever the faces show
+        sizes = {i.file_size for i in archive.infolist() if i.filename.startswith("experiment/")
+                 and i.filename.endswith(suffix) and "/runtime/" not in i.filename}
+        assert len(sizes) == 1, (suffix, sizes)
     manifest = json.loads(archive.read("researcher/manifest.json"))
     for image in manifest["images"][:3]:
         query = "&".join(f"{k}={v}" for k, v in image["params"].items() if k != "format")
-        assert archive.read(image["paths"]["svg"]) == client.get(f"/v1/faces.svg?{query}").content
+        assert unpadded(archive.read(image["paths"]["svg"]), "svg") == client.get(f"/v1/faces.svg?{query}").content
 
 
 def test_zip_is_reproducible(client: TestClient) -> None:

@@ -270,13 +270,16 @@ def test_asymmetry_draws_another_face_of_the_same_person(client: TestClient) -> 
 
 def test_opaque_stimulus_is_the_readable_face(app, client: TestClient) -> None:
     from app.api.face_params import parse_face as face_from_query
+    from app.padding import unpadded
 
     for fmt in ("png", "svg"):
         query = face_from_query("emotion=fear&intensity=75&seed=7&size=128", fmt)
         path = app.state.service.stimulus_path(query)
         assert "fear" not in path and "seed" not in path
         opaque, readable = client.get(path), client.get(query.url())
-        assert opaque.status_code == 200 and opaque.content == readable.content
+        # The same face, padded to a length it does not choose (app.padding), never re-coded on the way.
+        assert opaque.status_code == 200 and unpadded(opaque.content, fmt) == readable.content != opaque.content
+        assert "no-transform" in opaque.headers["cache-control"] and "content-encoding" not in opaque.headers
         assert opaque.headers["content-type"] == readable.headers["content-type"]
         assert opaque.headers["etag"] != readable.headers["etag"]
         assert client.get(path, headers={"If-None-Match": opaque.headers["etag"]}).status_code == 304

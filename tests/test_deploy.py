@@ -274,6 +274,23 @@ def test_opaque_stimuli_open_on_either_instance_and_exports_point_at_the_proxy(s
 
 
 @pytest.mark.slow
+def test_opaque_svg_stimuli_keep_their_one_length_through_the_proxy(stack: Stack) -> None:
+    """The proxy compresses SVG faces, but not opaque stimuli: compressed, their padding would be undone
+    and their lengths would tell the emotions apart again."""
+    request = urllib.request.Request(stack.proxy + "/v1/forms?format=answer-key",
+                                     data=b'{"versions": 1, "image_format": "svg"}',
+                                     headers={"Content-Type": "application/json"})
+    with urllib.request.urlopen(request, timeout=60) as r:
+        items = json.loads(r.read())["items"]
+    gzip = {"Accept-Encoding": "gzip"}
+    opaque = [get(stack.proxy + item["stimulus_url"][len(stack.proxy):], gzip) for item in items]
+    assert all(code == 200 and "content-encoding" not in headers for code, headers, _ in opaque)
+    assert len({len(body) for _, _, body in opaque}) == 1 and len({item["emotion"] for item in items}) == 7
+    code, headers, _ = get(stack.proxy + items[0]["readable_url"], gzip)  # a path
+    assert code == 200 and headers.get("content-encoding") == "gzip"  # the readable face is compressed
+
+
+@pytest.mark.slow
 def test_a_study_made_through_the_proxy_is_known_to_every_instance(stack: Stack) -> None:
     """Studies are the one thing the instances keep: in one database they all share."""
     request = urllib.request.Request(stack.proxy + "/v1/studies", data=b'{"title": "Scale-out"}',

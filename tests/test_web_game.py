@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 
 from app.api.face_params import parse_face as face_from_query
 from app.forms.vocabulary import ANSWER_CHOICES, EMOTIONS
+from app.padding import unpadded
 from app.stimuli import Tokens
 from app.web.game import MAX_ROUNDS, IntensityRange, RoundsRequest, draw_rounds
 from tests.conftest import TEST_SECRET
@@ -68,7 +69,7 @@ def test_the_answer_token_opens_to_the_face_behind_the_stimulus(client) -> None:
     truth = _truth(client, r["answer_token"])
     readable = f"/v1/faces.png?{face_from_query(Tokens(TEST_SECRET.encode()).open('answer', r['answer_token'])).query_string()}"
     assert truth["emotion"] in readable
-    assert client.get(readable).content == client.get(r["stimulus"]).content
+    assert client.get(readable).content == unpadded(client.get(r["stimulus"]).content, "png")
 
 
 def test_synonyms_are_accepted_as_choices(client) -> None:

@@ -40,6 +40,7 @@ from app.forms import (
     to_jspsych,
 )
 from app.manifest import deterministic_json
+from app.padding import PADDING_SCHEME, padded
 from app.model_docs import DOCUMENTS
 from app.motion.schedule import transition_list_time
 from app.request import FaceRequest, TransitionRequest
@@ -143,8 +144,12 @@ class Service:
         """The face a stimulus token names, with an ETag keyed by the secret."""
         if suffix not in STIMULUS_FORMATS:
             raise InvalidToken(f"stimuli are .png or .svg, not .{suffix}")
-        body = self.face(parse_face(self.tokens.open("stimulus", token), suffix))
-        return Body(body.content, body.media_type, self.tokens.etag(body.key))
+        request = parse_face(self.tokens.open("stimulus", token), suffix)
+        body = self.face(request)
+        # Padded to a length the face does not choose (app.padding); the scheme is in the ETag, so
+        # a new scheme's bytes are never confirmed by an old ETag.
+        return Body(padded(body.content, suffix, request.drawing), body.media_type,
+                    self.tokens.etag(f"{body.key}|{PADDING_SCHEME}"))
 
     # -- transitions -----------------------------------------------------------------------
 
@@ -171,6 +176,11 @@ class Service:
 
     def render_form_image(self, params: dict, fmt: str) -> bytes:
         return self.face(form_request({**params, "format": fmt})).content
+
+    def render_form_stimulus(self, params: dict, fmt: str) -> bytes:
+        """A form image as its opaque URL answers it: padded (app.padding), for the participant's folder."""
+        request = form_request({**params, "format": fmt})
+        return padded(self.face(request).content, fmt, request.drawing)
 
     def addresses(self, root: str, stimuli: str = "opaque") -> Addresses:
         """How an export names its images for participants, from the service's public root."""
@@ -222,7 +232,8 @@ class Service:
             raise Problem(503, "exports-busy", "Exports busy", detail="this worker is already rendering as many "
                           "exports as it may (FACESTIM_EXPORTS_PER_WORKER); try again shortly",
                           headers={"Retry-After": str(RETRY_AFTER_S)})
-        chunks = stream_zip(form_set, self.render_form_image, addresses, formats, workers=self.render_workers)
+        render = self.render_form_image if addresses.readable else self.render_form_stimulus
+        chunks = stream_zip(form_set, render, addresses, formats, workers=self.render_workers)
         return Stream(iter(ExportStream(chunks, self._exports)), ZIP, f"facestim-forms-{form_set.key[:12]}.zip")
 
     def analysis(self, request: AnalysisRequest, query: AnalysisQuery) -> Body:

@@ -14,6 +14,8 @@ from app.api.cache import Body
 from app.api.encoding import VARY, accepts_gzip, gzipped
 
 IMMUTABLE = "public, max-age=31536000, immutable"
+# Opaque stimuli are padded to one length (app.padding): a proxy that compressed them would undo it.
+STIMULUS = IMMUTABLE + ", no-transform"
 DOCUMENT = "public, max-age=3600"  # the model's documents: revalidated hourly (their ETag changes with the model)
 NO_STORE = "no-store"
 

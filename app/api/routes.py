@@ -27,6 +27,7 @@ from app.api.responses import (
     IMMUTABLE,
     JSON,
     NO_STORE,
+    STIMULUS,
     YAML,
     not_modified,
     not_modified_response,
@@ -116,7 +117,7 @@ def add_routes(app: FastAPI, service: Service, config: Settings) -> None:
     async def stimuli(request: Request) -> Response:
         _no_query(request)
         token, _, suffix = request.path_params["name"].rpartition(".")
-        return send(request, await slots.run(service.stimulus, token, suffix), IMMUTABLE)
+        return send(request, await slots.run(service.stimulus, token, suffix), STIMULUS)
 
     @route(app, "/v1/transitions")
     async def transitions(request: Request) -> Response:
