@@ -61,7 +61,7 @@ def test_every_round_scores_and_tells_what_it_showed(client) -> None:
             assert truth["intensity"] is None
         else:
             assert 30 <= truth["intensity"] <= 60 and truth["correct"] is False
-    assert sorted(shown) == sorted(ANSWER_CHOICES)  # seven rounds: each emotion once
+    assert set(shown) <= set(ANSWER_CHOICES)
 
 
 def test_the_answer_token_opens_to_the_face_behind_the_stimulus(client) -> None:
@@ -94,17 +94,36 @@ def test_the_draw_needs_the_secret() -> None:
 @settings(max_examples=60, deadline=None)
 @given(rounds=st.integers(1, MAX_ROUNDS), low=st.integers(1, 100), span=st.integers(0, 100), seed=st.text(
     st.characters(min_codepoint=32, max_codepoint=126), min_size=1, max_size=64))
-def test_draws_are_balanced_bounded_and_never_repeat_an_emotion(rounds: int, low: int, span: int, seed: str) -> None:
+def test_draws_are_repeatable_and_bounded(rounds: int, low: int, span: int, seed: str) -> None:
     high = min(100, low + span)
     request = RoundsRequest(rounds=rounds, intensity=IntensityRange(min=low, max=high), seed=seed)
     drawn = draw_rounds(request, KEYED, seed)
     assert drawn == draw_rounds(request, KEYED, seed) and len(drawn) == rounds
-    counts = Counter(r.emotion for r in drawn)
-    assert max(counts.values()) - min(counts.get(e, 0) for e in ANSWER_CHOICES) <= 1 or rounds < 7
-    assert all(a.emotion != b.emotion for a, b in pairwise(drawn))
     for r in drawn:
         assert r.intensity == 100 if r.emotion == "neutral" else low <= r.intensity <= high
         assert r.emotion in ANSWER_CHOICES and 0 <= r.seed < 2**32
+
+
+def test_the_rounds_so_far_do_not_tell_the_next_one() -> None:
+    """The player learns each round's answer when it ends: no schedule may let them score the next
+    round without looking (the last of a block of seven, or 'not the emotion just shown')."""
+    seven = len(ANSWER_CHOICES)
+    after: dict[str, Counter] = {e: Counter() for e in ANSWER_CHOICES}
+    last_of_seven, whole = Counter(), Counter()
+    for game in range(600):
+        request = RoundsRequest(rounds=seven, seed=f"game-{game}")
+        emotions = [r.emotion for r in draw_rounds(request, KEYED, request.seed)]
+        whole.update(emotions)
+        for a, b in pairwise(emotions):
+            after[a][b] += 1
+        if len(set(emotions[:-1])) == seven - 1:  # six different emotions so far
+            last_of_seven[emotions[-1] in emotions[:-1]] += 1
+    expected = 600 * seven / seven
+    assert all(0.8 * expected < whole[e] < 1.2 * expected for e in ANSWER_CHOICES), whole
+    # After any emotion, the same one comes next about as often as any other (1 in 7).
+    assert all(counts[e] > 0.08 * sum(counts.values()) for e, counts in after.items()), after
+    # After six different emotions the seventh is mostly one of them again (6 in 7): not the one left.
+    assert last_of_seven[True] >= 10 and last_of_seven[True] > 3 * last_of_seven[False], last_of_seven
 
 
 def test_intensities_reach_both_ends_of_the_range() -> None:

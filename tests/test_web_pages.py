@@ -203,7 +203,7 @@ def test_the_game_scores_rounds_played_by_clicking(desktop, server: str, artefac
     page.wait(lambda: page.find("#summary").is_displayed(), "the summary")
     assert page.find("#summary-score").text.startswith(f"You recognized {right} of 7 faces")
     rows = page.find_all("#confusion tbody tr")
-    assert len(rows) == 7  # seven rounds: each emotion shown once
+    assert 1 <= len(rows) <= 7  # a row per emotion shown (each round's is drawn on its own)
     counts = [int(td.text) for td in page.find_all("#confusion tbody td") if td.text != "·"]
     assert sum(counts) == 7 and len(page.find_all("#confusion td.hit")) == right
     page.screenshot(artefacts, "game-summary")

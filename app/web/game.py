@@ -46,7 +46,7 @@ from app.stimuli import MAX_TOKEN_CHARS, InvalidToken, Tokens
 
 MAX_ROUNDS = 50
 SIZE_RANGE = (128, 1024)
-GAME_ALGORITHM = "facestim.game/1"  # in the keyed seed: a change to how rounds are drawn changes games
+GAME_ALGORITHM = "facestim.game/2"  # in the keyed seed: a change to how rounds are drawn changes games
 _SEED_TEXT = re.compile(r"^[\x20-\x7e]{1,64}$")  # printable ASCII: a seed is typed and shown back
 _ID = r"^[A-Za-z0-9][A-Za-z0-9_.:-]{0,63}$"
 NO_STORE = "no-store"
@@ -118,17 +118,14 @@ class Round:
 
 
 def _order(streams: Streams, count: int) -> list[str]:
-    """Shuffled blocks of the seven choices, cut to `count`, no emotion twice in a row."""
-    out: list[str] = []
-    block = 0
-    while len(out) < count:
-        keys = streams.uniforms(f"block/{block}", len(ANSWER_CHOICES))
-        shuffled = [ANSWER_CHOICES[k] for k in sorted(range(len(ANSWER_CHOICES)), key=lambda k: keys[k])]
-        if out and shuffled[0] == out[-1]:
-            shuffled.append(shuffled.pop(0))  # the block's first emotion goes last instead
-        out.extend(shuffled)
-        block += 1
-    return out[:count]
+    """Each round's emotion drawn on its own, uniformly from the seven choices.
+
+    The player is told each round's answer as it ends, so any schedule a player can learn (shuffled
+    blocks of seven, no emotion twice in a row) lets them score rounds without looking: the last of
+    a block, or one choice fewer after each round. Independent draws leave the drawing the only clue,
+    at the price of a short game not showing every emotion."""
+    n = len(ANSWER_CHOICES)
+    return [ANSWER_CHOICES[min(int(u * n), n - 1)] for u in streams.uniforms("emotion", count)]
 
 
 def draw_rounds(request: RoundsRequest, keyed: Callable[[str], str], seed: str) -> list[Round]:
