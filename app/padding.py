@@ -8,8 +8,8 @@ would score the test without looking. So every opaque stimulus is padded to a le
 depends only on what the participant sees anyway, the format and the drawing options
 (size, colours, line width, padding, crop), never on the person or the expression:
 
-    floor(format, drawing) = 1.3 x the longest of the reference faces (each emotion at 100%, and
-                             every action unit at once, on two fixed seeds), rounded up to 512 bytes
+    floor(format, drawing) = 1.3 x the longest of the reference faces (surprise at 100% and every
+                             action unit at once, on two fixed seeds), rounded up to 512 bytes
 
 and a face longer than that (never seen in the property test over populations, rule sets,
 emotions and intensities) goes up a ladder of doublings of the floor, so that even then its
@@ -61,11 +61,11 @@ def floor_length(fmt: str, drawing: RenderOptions) -> int:
 
 @lru_cache(maxsize=1)
 def _references() -> tuple[ExpressionSpec, ...]:
-    # Which expression draws the longest file depends on the format (happiness's teeth in an SVG,
-    # surprise's open mouth in a PNG) and every unit at once draws the most paths: all are measured.
-    catalogue = emotion_catalogue()
-    every_unit = ExpressionSpec(aus={unit: 1.0 for unit in catalogue.known_aus})
-    return (*(ExpressionSpec(e, 100.0) for e in catalogue.emotions if e != "neutral"), every_unit)
+    # Of every emotion at 100% and every unit at once, these two drew the longest file in each
+    # drawing style measured (surprise's open mouth in most PNGs; the most paths in every SVG and in
+    # thick-lined colour PNGs): measuring only them keeps a new style's first stimulus under a
+    # second at 2048 px.
+    return ExpressionSpec("surprise", 100.0), ExpressionSpec(aus={u: 1.0 for u in emotion_catalogue().known_aus})
 
 
 def padded_length(natural: int, floor: int, overhead: int) -> int:
