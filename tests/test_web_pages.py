@@ -25,6 +25,12 @@ def desktop(browser):
     return browser
 
 
+def _overflow(page) -> int:
+    """How far the page is wider than the phone's screen. Not window.innerWidth: a phone zooms out to
+    show a page wider than its screen, so innerWidth grows with the page."""
+    return page.js("return document.documentElement.scrollWidth") - PHONE[0]
+
+
 def _open(browser, server: str, path: str):
     bare = path.split("?")[0]
     page = browser.open(server + path, ready=READY[bare])
@@ -83,7 +89,7 @@ def test_pages_fit_a_phone(browser, server: str, artefacts, path: str) -> None:
     browser.viewport(*PHONE, mobile=True)
     try:
         page = _open(browser, server, path)
-        overflow = page.js("return document.documentElement.scrollWidth - window.innerWidth")
+        overflow = _overflow(page)
         assert overflow <= 1, f"{path} is {overflow}px wider than a phone's screen"
         page.screenshot(artefacts, f"phone-{path.strip('/') or 'home'}")
     finally:
@@ -263,11 +269,30 @@ def test_a_round_fits_a_phone(browser, server: str, artefacts) -> None:
         page = _open(browser, server, "/game")
         _start(page)
         _play_round(page, lambda: page.find_all("#choices button")[3].click())
-        overflow = page.js("return document.documentElement.scrollWidth - window.innerWidth")
+        overflow = _overflow(page)
         assert overflow <= 1, f"a round is {overflow}px wider than a phone's screen"
         sizes = [b.size for b in page.find_all("#choices button")]
         assert all(s["height"] >= 44 and s["width"] >= 44 for s in sizes)  # touch targets
         page.screenshot(artefacts, "phone-game-round", full=True)
+        assert page.axe() == []
+    finally:
+        browser.viewport(1280, 900)
+
+
+def test_the_summary_fits_a_phone(browser, server: str, artefacts) -> None:
+    browser.viewport(*PHONE, mobile=True)
+    try:
+        page = _open(browser, server, "/game")
+        _start(page)
+        for k in range(7):
+            _play_round(page, lambda k=k: page.find_all("#choices button")[k].click())
+            page.find("#next").click()
+        page.wait(lambda: page.find("#summary").is_displayed(), "the summary")
+        overflow = _overflow(page)
+        assert overflow <= 1, f"the summary is {overflow}px wider than a phone's screen"
+        box = page.find("#confusion")
+        assert page.js("return arguments[0].scrollWidth > arguments[0].clientWidth", box)  # it scrolls in its box
+        page.screenshot(artefacts, "phone-game-summary", full=True)
         assert page.axe() == []
     finally:
         browser.viewport(1280, 900)
