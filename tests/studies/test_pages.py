@@ -38,9 +38,12 @@ def test_assets_are_served_and_refer_to_nothing_outside(client, name: str) -> No
     assert not re.search(r"https?://", r.text)  # no CDN, no other origin
 
 
+ICON = '<link rel="icon" href="/static/favicon.svg" type="image/svg+xml">'  # the other pages' icon
+
+
 def test_pages_load_only_local_files_and_no_inline_script() -> None:
     for page in STATIC.glob("*.html"):
-        html = page.read_text(encoding="utf-8")
+        html = page.read_text(encoding="utf-8").replace(ICON, "")
         sources = re.findall(r'(?:src|href)="([^"]+)"', html)
         assert sources and all(s.startswith("/studies/assets/") for s in sources), page.name
         assert all(name.removeprefix("/studies/assets/") in ASSETS for name in sources)
@@ -50,3 +53,10 @@ def test_pages_load_only_local_files_and_no_inline_script() -> None:
 def test_unknown_assets_are_404(client) -> None:
     assert client.get("/studies/assets/secret.txt").status_code == 404
     assert client.get("/studies/assets/..%2Fmodel.py").status_code == 404
+
+
+@pytest.mark.parametrize("page", sorted(p.name for p in STATIC.glob("*.html")))
+def test_pages_name_their_icon_so_no_browser_asks_for_favicon_ico(client, page: str) -> None:
+    assert ICON in (STATIC / page).read_text(encoding="utf-8")
+    r = client.get("/static/favicon.svg")
+    assert r.status_code == 200 and r.headers["content-type"].startswith("image/svg+xml")
