@@ -105,6 +105,24 @@ class Browser:
         return self.driver.execute_script(
             "return performance.getEntriesByType('resource').map(e => e.name)")
 
+    def phone(self, width: int = 390, height: int = 844) -> None:
+        """Emulate a phone's screen (touch, device pixel ratio 2) for the pages loaded from now on."""
+        self.driver.execute_cdp_cmd("Emulation.setDeviceMetricsOverride", {
+            "width": width, "height": height, "deviceScaleFactor": 2, "mobile": True})
+
+    def axe(self) -> list[dict]:
+        """axe-core's serious or critical violations on the page as it is now."""
+        from tests.browser import AXE
+
+        if not self.js("return typeof window.axe !== 'undefined'"):
+            self.js(AXE.read_text(encoding="utf-8"))
+        violations = self.driver.execute_async_script(
+            "const done = arguments[arguments.length - 1];"
+            "axe.run(document, {resultTypes: ['violations']}).then(r => done(r.violations),"
+            " e => done([{id: 'axe-error', impact: 'critical', description: String(e), nodes: []}]));")
+        return [{"id": v["id"], "description": v["description"], "nodes": [n.get("target") for n in v["nodes"]][:5]}
+                for v in violations if v.get("impact") in ("serious", "critical")]
+
     def screenshot(self, path: Path, full_height: bool = False) -> None:
         if full_height:
             height = self.driver.execute_script("return document.documentElement.scrollHeight")

@@ -20,9 +20,10 @@ import httpx
 import pytest
 from selenium.webdriver.common.by import By
 
+from tests.browser import artefacts  # noqa: F401 (a fixture)
 from tests.studies.browser import Browser, installed
 from tests.studies.conftest import missing
-from tests.studies.flows import SMALL_SPEC, bearer, create
+from tests.studies.flows import SMALL_SPEC, answer, bearer, create, demographics, start
 from tests.studies.server import ServiceProcess
 
 CODE = "FACE-2026"
@@ -41,6 +42,16 @@ def service(database_url: str, tmp_path: Path):
     if installed() is None:
         missing("Chromium", "apt-get install chromium chromium-driver")
     served = ServiceProcess(tmp_path / "data", None if database_url.startswith("sqlite") else database_url).start()
+    yield served
+    served.stop()
+
+
+@pytest.fixture
+def sqlite_service(tmp_path: Path):
+    """The service on SQLite: enough for what a page looks like, which the database cannot change."""
+    if installed() is None:
+        missing("Chromium", "apt-get install chromium chromium-driver")
+    served = ServiceProcess(tmp_path / "data").start()
     yield served
     served.stop()
 
@@ -112,3 +123,54 @@ def test_three_participants_and_the_admin_export(service: ServiceProcess) -> Non
         api = client.get(f"/v1/studies/{study['id']}/answers.csv", headers=bearer(study["admin_token"]))
         closed = client.get(f"/v1/studies/{study['id']}").json()["open"]
     assert api.text == downloaded and closed is False
+
+
+def _with_answers(base: str) -> dict:
+    """A study with two completed sessions, so the admin page shows its matrix and charts."""
+    with httpx.Client(base_url=base, timeout=30) as client:
+        study = create(client, spec=SMALL_SPEC, dont_know=True)
+        for clicks in CLICKS.values():
+            token, _ = start(client, study["id"])
+            demographics(client, study["id"], token, age=30, sex="female")
+            for position, choice in enumerate(clicks, start=1):
+                assert answer(client, study["id"], token, position, choice).status_code == 200
+    return study
+
+
+def _overflow(browser: Browser, screen: int = 390) -> int:
+    # Not innerWidth: a phone zooms out to show a page wider than its screen, so innerWidth grows with it.
+    return browser.js("return document.documentElement.scrollWidth") - screen
+
+
+def test_the_admin_page_fits_a_phone(sqlite_service: ServiceProcess, artefacts: Path) -> None:
+    study = _with_answers(sqlite_service.base)
+    with Browser() as admin:
+        admin.phone()
+        admin.open(sqlite_service.base + study["admin_url"])
+        admin.wait(lambda d: admin.text("#n-completed") == "3")
+        admin.wait(lambda d: all(img.get_attribute("naturalWidth") not in (None, "0")
+                                 for img in d.find_elements(By.CSS_SELECTOR, "img.chart")))
+        assert _overflow(admin) <= 1, f"the admin page is {_overflow(admin)}px wider than a phone"
+        charts = admin.js("return [...document.querySelectorAll('img.chart')].map(i => i.getBoundingClientRect().right)")
+        assert len(charts) == 4 and max(charts) <= 390  # the charts scale down to the screen
+        admin.driver.save_screenshot(str(artefacts / "phone-study-admin.png"))
+        admin.js("document.querySelector('table.matrix').scrollIntoView()")
+        admin.driver.save_screenshot(str(artefacts / "phone-study-admin-matrix.png"))
+        assert admin.axe() == []
+
+
+@pytest.mark.parametrize("phone", [False, True])
+def test_every_control_of_the_new_study_page_has_a_name(sqlite_service: ServiceProcess, artefacts: Path,
+                                                        phone: bool) -> None:
+    with Browser() as author:
+        if phone:
+            author.phone()
+        author.open(sqlite_service.base + "/studies/new")
+        author.find("#study-form")
+        author.js("document.querySelectorAll('details').forEach(d => d.open = true)")  # the JSON fields too
+        assert author.axe() == []
+        unnamed = author.js("return [...document.querySelectorAll('input, select, textarea')]"
+                            ".filter(c => c.labels.length === 0 && !c.getAttribute('aria-label')).map(c => c.name)")
+        assert unnamed == []
+        assert _overflow(author, 390 if phone else 1000) <= 1
+        author.screenshot(artefacts / f"{'phone-' if phone else ''}study-new.png", full_height=not phone)

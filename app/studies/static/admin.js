@@ -18,12 +18,14 @@
   const pct = (p) => (p === null || p === undefined ? "–" : Math.round(p) + "%");
   const label = (name) => LABELS[name] || name;
 
+  // A table wider than a phone scrolls inside its own box, not the page; focusable so keys scroll it too.
   function table(head, rows, options = {}) {
-    return el("table", { class: options.class },
+    return el("div", { class: "scroll-x", role: "region", tabindex: "0", "aria-label": options.caption || head[0] },
+      el("table", { class: options.class },
       options.caption ? el("caption", {}, options.caption) : null,
       el("thead", {}, el("tr", {}, head.map((h) => el("th", { scope: "col" }, h)))),
       el("tbody", {}, rows.map((cells) => el("tr", {}, cells.map((c, i) =>
-        i === 0 ? el("th", { scope: "row" }, c) : (c instanceof Node ? el("td", {}, c) : el("td", {}, c)))))));
+        i === 0 ? el("th", { scope: "row" }, c) : (c instanceof Node ? el("td", {}, c) : el("td", {}, c))))))));
   }
 
   function confusion(analysis) {
