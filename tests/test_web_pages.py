@@ -296,3 +296,74 @@ def test_the_summary_fits_a_phone(browser, server: str, artefacts) -> None:
         assert page.axe() == []
     finally:
         browser.viewport(1280, 900)
+
+
+@pytest.mark.parametrize(("link", "request_query", "controls"), [
+    ("/play?aus=1:60,4:80,15:E&crop=face", "emotion=happiness&aus=1%3A60%2C4%3A80%2C15%3AE&intensity=100&seed=7&crop=face",
+     {"au-15": "100", "au-15-letter": "E", "au-4": "80", "aus-count": "3 set"}),
+    ("/play?emotion=angry&seed=2", "emotion=anger&intensity=100&seed=2", {"emotion": "anger"}),
+    ("/play?population=3dfn-female&age=30", "emotion=happiness&intensity=100&seed=7&population=3dfn-female&age=30",
+     {"population": "3dfn-female", "age": "30"}),
+    ("/play?population=naw-18-25-female:50,hk-chinese-18-35-female:50",
+     "emotion=happiness&intensity=100&seed=7&population=naw-18-25-female%3A50%2Chk-chinese-18-35-female%3A50",
+     {"population": "naw-18-25-female:50,hk-chinese-18-35-female:50"}),
+])
+def test_a_link_keeps_what_the_controls_show_differently(desktop, server: str, link: str, request_query: str,
+                                                         controls: dict[str, str]) -> None:
+    page = desktop.open(server + link, ready="#au-27")
+    page.wait(lambda: page.images_loaded("#face") and page.find("#face").get_attribute("data-request"), "the face")
+    assert page.find("#request-code").text == f"{server}/v1/faces.svg?{request_query}"
+    assert page.find("#problem").text == ""
+    assert urlsplit(page.driver.current_url).query == request_query
+    shown = {name: page.js("const e = document.getElementById(arguments[0]);"
+                           "return e.tagName === 'OUTPUT' || e.tagName === 'SPAN' ? e.textContent : e.value", name)
+             for name in controls}
+    assert shown == controls
+    if "age" in controls:
+        assert page.find("#age").is_displayed()
+
+
+def test_an_age_control_appears_for_an_age_curve(desktop, server: str) -> None:
+    from selenium.webdriver.support.ui import Select
+
+    page = _open(desktop, server, "/play?seed=5")
+    assert not page.find("#age").is_displayed()
+    Select(page.find("#population")).select_by_value("3dfn-male")
+    page.wait(lambda: page.find("#age").is_displayed(), "the age field")
+    assert (page.find("#age").get_attribute("min"), page.find("#age").get_attribute("max")) == ("3", "40")
+    page.wait(lambda: _query(page).get("population") == ["3dfn-male"] and _query(page).get("age") == ["22"],
+              "the curve and its age in the page URL")
+    page.wait(lambda: page.images_loaded("#face") and "age=22" in page.find("#face").get_attribute("data-request"),
+              "the face at 22")
+    Select(page.find("#population")).select_by_value("naw-18-25-female")
+    page.wait(lambda: "age" not in _query(page), "no age once the population has none")
+    assert not page.find("#age").is_displayed() and page.find("#problem").text == ""
+
+
+def test_a_failed_request_marks_the_face_still_shown(desktop, server: str, artefacts) -> None:
+    page = _open(desktop, server, "/play?seed=1")
+    size = page.find("#size")
+    size.clear()
+    size.send_keys("9999")
+    page.wait(lambda: page.find("#problem").text, "the problem message")
+    problem = page.find("#problem").text
+    assert "previous" in problem and "size" in problem and "2048" in problem
+    assert "stale" in page.find("#stage").get_attribute("class")
+    assert float(page.js("return getComputedStyle(document.getElementById('face')).opacity")) < 0.5
+    page.screenshot(artefacts, "play-failed-request")
+    size.clear()
+    size.send_keys("256")
+    page.wait(lambda: page.find("#problem").text == "", "the problem to clear")
+    page.wait(lambda: "stale" not in page.find("#stage").get_attribute("class"), "the new face")
+
+
+@pytest.mark.parametrize(("link", "parameter"), [("/play?emotion=glee", "emotion"), ("/play?variant=no-such", "variant"),
+                                                 ("/play?aus=15:Z", "aus")])
+def test_a_value_the_page_cannot_show_is_sent_for_the_service_to_judge(desktop, server: str, link: str,
+                                                                       parameter: str) -> None:
+    page = desktop.open(server + link, ready="#au-27")
+    page.wait(lambda: page.find("#problem").text, "the service's problem")
+    given = parse_qs(urlsplit(link).query)[parameter]
+    assert _query(page)[parameter] == given
+    assert parse_qs(urlsplit(page.find("#request-code").text).query)[parameter] == given
+    assert parameter in page.find("#problem").text

@@ -2,12 +2,14 @@
 //
 // The page's own query string holds the settings, in the same names and form as a face URL
 // (plus format), so a copied link reproduces the face. Only values that differ from the
-// service's defaults are written, except emotion, intensity and seed.
+// service's defaults are written, except emotion, intensity and seed. A value the controls cannot
+// show (an unknown emotion or variant, a mixture of populations, an AU the page does not list) is
+// kept as it was given and sent: the service, not the page, says what is wrong with it.
 import {ProblemError, debounce, el, getJSON, problemText, randomSeed} from "./common.js";
 import {renderManifest} from "./manifest.js";
 
 const DEFAULTS = {
-  mode: "emotion", emotion: "happiness", intensity: "100", variant: "", seed: "7", population: "",
+  mode: "emotion", emotion: "happiness", intensity: "100", variant: "", seed: "7", population: "", age: "",
   asymmetry: "0", ruleset: "", stroke: "#000000", background: "#ffffff", transparent: false,
   line_width: "1", padding: "0.04", crop: "head", size: "512", format: "svg",
 };
@@ -35,7 +37,7 @@ async function loadCatalogue() {
 function readURL(search) {
   const q = new URLSearchParams(search);
   const next = {...DEFAULTS, blend: {}, aus: {}};
-  for (const name of ["emotion", "intensity", "variant", "seed", "population", "asymmetry", "ruleset", "stroke",
+  for (const name of ["emotion", "intensity", "variant", "seed", "population", "age", "asymmetry", "ruleset", "stroke",
                       "line_width", "padding", "crop", "size", "format"]) {
     if (q.has(name)) next[name] = q.get(name);
   }
@@ -59,6 +61,28 @@ function readURL(search) {
   return next;
 }
 
+/** An emotion's id for any name the service accepts (a synonym such as "angry" is anger). */
+function emotionId(name) {
+  const wanted = name.trim().toLowerCase();
+  const found = catalogue.emotions.find((e) => e.id === wanted || (e.synonyms || []).includes(wanted));
+  return found ? found.id : name;
+}
+
+/** An AU's value as a percentage: a FACS letter (A-E) is its fraction; NaN for what the page cannot read. */
+function auPercent(value) {
+  if (Object.hasOwn(catalogue.letters, value)) return Math.round(catalogue.letters[value] * 100);
+  return value === "" ? NaN : Number(value);
+}
+
+function listedUnit(au) {
+  return catalogue.units.some((u) => String(u.number) === au);
+}
+
+/** The age curve the population names, or undefined. */
+function ageCurve() {
+  return (catalogue.populations.curves || []).find((c) => c.id === state.population);
+}
+
 function rulesetId() {
   return state.ruleset || catalogue.rulesets.default;
 }
@@ -78,13 +102,15 @@ function faceQuery() {
     q.set("emotion", state.mode === "blend" ? "neutral" : state.emotion);
   }
   const units = activeUnits();
-  const aus = Object.entries(state.aus).filter(([au, v]) => Number(v) > 0 && units.has(au))
+  // An AU the rule set lacks is greyed out and left out; one the page does not list is the service's to judge.
+  const aus = Object.entries(state.aus).filter(([au, v]) => auPercent(v) !== 0 && (units.has(au) || !listedUnit(au)))
     .sort((a, b) => Number(a[0]) - Number(b[0]));
   if (aus.length) q.set("aus", aus.map(([au, v]) => `${au}:${v}`).join(","));
   if (state.mode === "emotion" && state.variant) q.set("variant", state.variant);
   if (state.mode === "emotion") q.set("intensity", state.intensity);
   q.set("seed", state.seed.trim() || "0");
   if (state.population) q.set("population", state.population);
+  if (state.age !== "") q.set("age", state.age);
   if (state.asymmetry !== "0") q.set("asymmetry", state.asymmetry);
   if (state.ruleset) q.set("ruleset", state.ruleset);
   if (state.size !== DEFAULTS.size) q.set("size", state.size);
@@ -118,19 +144,28 @@ function option(value, text, selected) {
 
 function fillVariants() {
   const emotion = catalogue.emotions.find((e) => e.id === state.emotion);
-  const prototype = emotion.prototype[rulesetId()];
-  const known = emotion.variants.some((v) => v.id === state.variant) || state.variant === "random";
-  if (!known) state.variant = "";
+  const prototype = emotion ? emotion.prototype[rulesetId()] : undefined;
+  const variants = emotion ? emotion.variants.filter((v) => v.id !== prototype) : [];
+  const known = state.variant === "" || state.variant === "random" || state.variant === prototype ||
+    variants.some((v) => v.id === state.variant);
   $("variant").replaceChildren(
-    option("", `the rule set's prototype (${prototype})`, state.variant === ""),
-    ...emotion.variants.filter((v) => v.id !== prototype).map(
-      (v) => option(v.id, `${v.id}: AU ${v.aus || "none"}`, v.id === state.variant)),
-    option("random", "random (chosen by the seed)", state.variant === "random"));
+    option("", prototype ? `the rule set's prototype (${prototype})` : "the rule set's prototype", state.variant === ""),
+    ...variants.map((v) => option(v.id, `${v.id}: AU ${v.aus || "none"}`, v.id === state.variant)),
+    option("random", "random (chosen by the seed)", state.variant === "random"),
+    ...(known ? [] : [option(state.variant, `${state.variant} (as in the link)`, true)]));
+  $("variant").value = state.variant === prototype ? "" : state.variant;
 }
 
 function letterOf(value) {
+  if (Object.hasOwn(catalogue.letters, value)) return value;
   const entry = Object.entries(catalogue.letters).find(([, f]) => Math.round(f * 100) === Number(value));
   return entry ? entry[0] : "";
+}
+
+/** What a slider can show of an AU's value (0 for what it cannot read; the output shows the value). */
+function sliderValue(value) {
+  const percent = auPercent(value);
+  return Number.isFinite(percent) ? String(percent) : "0";
 }
 
 function buildUnits() {
@@ -138,7 +173,8 @@ function buildUnits() {
   $("aus").replaceChildren(...catalogue.units.map((u) => {
     const id = `au-${u.number}`;
     const value = state.aus[String(u.number)] || "0";
-    const slider = el("input", {type: "range", id, min: "0", max: "100", step: "1", value, "data-au": u.number});
+    const slider = el("input", {type: "range", id, min: "0", max: "100", step: "1", value: sliderValue(value),
+                                "data-au": u.number});
     const letter = el("select", {id: `${id}-letter`, "aria-label": `AU ${u.number} as a FACS letter`,
                                  "data-au": u.number},
       option("", "–", false), ...letters.map((l) => option(l, l, false)));
@@ -157,14 +193,14 @@ function syncUnits() {
     const value = state.aus[key] || "0";
     const on = active.has(key);
     const slider = $(`au-${u.number}`);
-    slider.value = value;
+    slider.value = sliderValue(value);
     slider.disabled = !on;
     $(`au-${u.number}-letter`).value = letterOf(value);
     $(`au-${u.number}-letter`).disabled = !on;
     $(`au-${u.number}-out`).textContent = value;
     $(`au-${u.number}-row`).classList.toggle("unavailable", !on);
     $(`au-${u.number}-row`).title = on ? "" : `not in the ${rulesetId()} rule set`;
-    if (on && Number(value) > 0) count += 1;
+    if (on && auPercent(value) !== 0) count += 1;
   }
   $("aus-count").textContent = count ? `${count} set` : "none";
 }
@@ -179,12 +215,24 @@ function buildBlend() {
   }));
 }
 
+/** The page's value for a population: "" is the service's default. */
+function populationValue(id) {
+  return id === catalogue.populations.default ? "" : id;
+}
+
 function fillStatic() {
-  $("emotion").replaceChildren(...catalogue.emotions.map((e) => option(e.id, e.label, e.id === state.emotion)));
+  const emotions = catalogue.emotions.map((e) => option(e.id, e.label, e.id === state.emotion));
+  if (!catalogue.emotions.some((e) => e.id === state.emotion)) {
+    emotions.push(option(state.emotion, `${state.emotion} (as in the link)`, true));
+  }
+  $("emotion").replaceChildren(...emotions);
   const pops = catalogue.populations;
-  $("population").replaceChildren(
-    ...pops.populations.map((p) => option(p.id === pops.default ? "" : p.id, p.label,
-                                          (state.population || pops.default) === p.id)));
+  const listed = [...pops.populations, ...(pops.curves || []).map((c) => ({id: c.id, label: `${c.label}, at an age`}))];
+  const options = listed.map((p) => option(populationValue(p.id), p.label, (state.population || pops.default) === p.id));
+  if (state.population && !listed.some((p) => p.id === state.population)) {  // a mixture, or one year's population
+    options.push(option(state.population, `${state.population} (as in the link)`, true));
+  }
+  $("population").replaceChildren(...options);
   const rs = catalogue.rulesets;
   $("ruleset").replaceChildren(...rs.rulesets.map((r) => option(r.id === rs.default ? "" : r.id,
     `${r.id}: ${r.label}`, rulesetId() === r.id)));
@@ -198,7 +246,8 @@ function showState() {
                       "size", "format", "emotion"]) {
     $(name).value = state[name];
   }
-  $("population").value = state.population;
+  $("population").value = populationValue(state.population);
+  showAge();
   $("ruleset").value = state.ruleset;
   $("transparent").checked = state.transparent;
   $("background").disabled = state.transparent;
@@ -213,6 +262,15 @@ function showState() {
   }
   fillVariants();
   syncUnits();
+}
+
+/** The age field: shown for an age curve (bounded by its ages) or for an age the link gave. */
+function showAge() {
+  const curve = ageCurve();
+  $("age-field").hidden = !curve && state.age === "";
+  $("age").min = curve ? String(curve.ages.first) : "";
+  $("age").max = curve ? String(curve.ages.last) : "";
+  $("age").value = state.age;
 }
 
 function onInput(event) {
@@ -234,6 +292,13 @@ function onInput(event) {
   } else if (target.id === "transparent") {
     state.transparent = target.checked;
     $("background").disabled = target.checked;
+  } else if (target.id === "population") {
+    state.population = target.value;
+    const curve = ageCurve();
+    // A curve needs an age and only a curve takes one: start at its middle, drop it when leaving.
+    if (curve && state.age === "") state.age = String(Math.round((curve.ages.first + curve.ages.last) / 2));
+    if (!curve) state.age = "";
+    showAge();
   } else if (target.id in state) {
     state[target.id] = target.value;
     const out = $(`${target.id}-out`);
@@ -288,12 +353,16 @@ async function render() {
     img.dataset.request = url;
     if (shownURL) URL.revokeObjectURL(shownURL);
     shownURL = objectURL;
+    stage.classList.remove("stale");
     $("problem").textContent = "";
     if ($("manifest").open) await showManifest();
   } catch (error) {
     if (error.name === "AbortError") return;
     stage.setAttribute("aria-busy", "false");
-    $("problem").textContent = error.message;
+    // The face still on screen answers an earlier request: dim it and say so, beside the reason.
+    stage.classList.toggle("stale", shownURL !== null);
+    $("problem").textContent = shownURL === null ? error.message
+      : `This request failed, so the face shown is the previous one. ${error.message}`;
   }
 }
 
@@ -332,7 +401,7 @@ async function main() {
     return;
   }
   state = readURL(location.search);
-  if (!catalogue.emotions.some((e) => e.id === state.emotion)) state.emotion = DEFAULTS.emotion;
+  state.emotion = emotionId(state.emotion);
   fillStatic();
   showState();
   const form = $("controls");
