@@ -44,6 +44,16 @@ def test_the_page_holds_no_answer(form_set: FormSet) -> None:
     assert page == jspsych_index_html(_doc(form_set), "jspsych/")
 
 
+@pytest.mark.parametrize(("practice", "said"), [(0, "You will see 7 faces,"), (1, "You will see 1 practice face, then 7 faces,"),
+                                               (2, "You will see 2 practice faces, then 7 faces,")])
+def test_the_start_page_counts_practice_faces_apart(service: Service, practice: int, said: str) -> None:
+    spec = FormSpec(versions=1, intensities=[100], repeat_intensity=None, practice_items=practice)
+    form_set = build_form_set(spec, service.face_key)
+    assert len(form_set.version(1).items) == 7 + practice
+    page = jspsych_index_html(_doc(form_set), "jspsych/")
+    assert said in " ".join(page.split())
+
+
 @pytest.mark.parametrize("prefix", ["jspsych/", "../runtime/", "", "https://faces.example.org/vendor/jspsych/",
                                     "http://127.0.0.1:8000/vendor/jspsych/"])
 def test_runtime_prefixes_are_used_for_every_file(form_set: FormSet, prefix: str) -> None:
@@ -108,8 +118,10 @@ def test_the_page_runs_from_a_folder_and_records_answers(browser, artefacts, tmp
     assert page.find("#respondent").get_attribute("value") == "=p-17"
     page.find("#age").send_keys("34")
     page.find("#sex").send_keys("female")
-    page.find("#begin").click()
     items = form_set.version(version).items
+    practice = sum(1 for item in items if item.practice)
+    assert f"You will see {practice} practice face, then {len(items) - practice} faces" in page.find("#start").text
+    page.find("#begin").click()
     chosen = []
     for k, item in enumerate(items):
         page.wait(lambda: page.images_loaded("#jspsych-target img"), f"trial {k + 1}'s face")
@@ -117,6 +129,10 @@ def test_the_page_runs_from_a_folder_and_records_answers(browser, artefacts, tmp
             page.screenshot(artefacts, "jspsych-trial")
         answer = item.correct_answer if k % 3 else WRONG  # every third answer is wrong
         chosen.append(answer)
+        badges = [b.text for b in page.find_all("#jspsych-target .badge")]
+        assert badges == (["Practice"] if item.practice else []), f"trial {k + 1}"
+        if item.practice and k == 0:
+            page.screenshot(artefacts, "jspsych-practice-trial")
         buttons = page.find_all("#jspsych-target button")
         assert [b.text for b in buttons] == list(ANSWER_CHOICES)
         buttons[ANSWER_CHOICES.index(answer)].click()

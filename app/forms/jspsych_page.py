@@ -9,7 +9,8 @@ stimuli, used as given (relative paths resolve against the page's folder).
 
 The page asks for a participant id (taken from ?respondent=, ?participant= or
 ?PROLIFIC_PID= when the URL has one), optional age and sex, then shows each face with the
-seven answer buttons in the form's order, and ends by showing the answers as CSV with a
+seven answer buttons in the form's order (a practice face marked "Practice", and counted
+apart on the start page), and ends by showing the answers as CSV with a
 download button. The CSV has the columns POST /v1/analysis reads (app/forms/answers.py):
 respondent, age, sex, version, position, item_id, answer, and rt (ms, ignored there).
 
@@ -78,6 +79,19 @@ def _script_json(value: Any) -> str:
         .replace("\u2028", "\\u2028").replace("\u2029", "\\u2029")
 
 
+def _faces(n: int, what: str = "faces") -> str:
+    return f"{n} {what[:-1] if n == 1 else what}"
+
+
+def _count_text(trials: list[dict[str, Any]]) -> str:
+    """What the start page says the participant will see: practice faces are counted, apart."""
+    practice = sum(1 for t in trials if t["practice"])
+    test = len(trials) - practice
+    if not practice:
+        return _faces(test)
+    return f"{_faces(practice, 'practice faces')}, then {_faces(test)}"
+
+
 def jspsych_index_html(version_doc: dict[str, Any], runtime_prefix: str) -> str:
     """The experiment page of one version (a dict as `to_jspsych(form_set, version)` gives)."""
     if not _PREFIX.fullmatch(runtime_prefix):
@@ -89,7 +103,7 @@ def jspsych_index_html(version_doc: dict[str, Any], runtime_prefix: str) -> str:
     prefix = html.escape(runtime_prefix, quote=True)
     return (_TEMPLATE.replace("{{PREFIX}}", prefix)
             .replace("{{VERSION}}", str(config["version"]))
-            .replace("{{COUNT}}", str(sum(1 for t in trials if not t["practice"])))
+            .replace("{{COUNT}}", _count_text(trials))
             .replace("{{CONFIG}}", _script_json(config)))
 
 
@@ -113,13 +127,16 @@ _TEMPLATE = """<!doctype html>
   textarea { width: 100%; min-height: 12rem; font-family: ui-monospace, monospace; }
   .jspsych-btn { margin: 0.3rem; min-height: 44px; }
   #jspsych-target img { max-width: min(90vw, 420px); height: auto; }
+  /* As the study pages mark a practice face. */
+  .badge { display: table; padding: 2px 10px; border-radius: 10px; background: #f3f5f8; font-size: 0.85rem;
+           border: 1px solid #d8dde5; margin: 0.5rem auto; }  /* a line of its own, above the inline image */
 </style>
 </head>
 <body>
 <main>
 <form id="start">
   <h1>Face study</h1>
-  <p>You will see {{COUNT}} faces, one at a time. For each face, choose the emotion it shows. There are no
+  <p>You will see {{COUNT}}, one at a time. For each face, choose the emotion it shows. There are no
     right or wrong reactions: answer with your first impression.</p>
   <label for="respondent">Participant ID</label>
   <input id="respondent" name="respondent" required maxlength="64" autocomplete="off">
@@ -189,6 +206,15 @@ _TEMPLATE = """<!doctype html>
       choices: config.choices,
       button_layout: "flex",
       prompt: "<p>Which emotion does this face show?</p>",
+      // A practice face carries a badge above it, as on the study pages, so nobody takes it for a counted one.
+      on_load: function () {
+        if (!jsPsych.evaluateTimelineVariable("practice")) return;
+        var badge = document.createElement("p");
+        badge.className = "badge";
+        badge.textContent = "Practice";
+        var root = jsPsych.getDisplayElement();
+        root.insertBefore(badge, root.firstChild);
+      },
       stimulus_height: 400,
       maintain_aspect_ratio: true,
       render_on_canvas: false,
