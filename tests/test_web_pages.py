@@ -57,6 +57,14 @@ def test_assets_are_served_and_revalidated(client, path: str) -> None:
     assert client.get(path, headers={"If-None-Match": r.headers["etag"]}).status_code == 304
 
 
+README = (STATIC.parent.parent.parent / "README.md").read_text(encoding="utf-8")
+
+
+@pytest.mark.parametrize("path", re.findall(r"^- `(/[^`]*)`", README, re.MULTILINE))
+def test_every_address_the_readme_lists_is_served(client, path: str) -> None:
+    assert client.get(path).status_code == 200
+
+
 @pytest.mark.parametrize("name", sorted(p.name for p in STATIC.rglob("*") if p.suffix in (".html", ".js", ".css")))
 def test_our_pages_name_no_other_host(name: str) -> None:
     text = next(STATIC.rglob(name)).read_text(encoding="utf-8")
