@@ -119,6 +119,21 @@ def test_bad_get_requests_are_problems(client: TestClient, query: str, status: i
     assert doc["parameter"] == parameter and doc["allowed"] and doc["status"] == status
 
 
+OVER_FORMAT_BOUND = [
+    ("from=anger&to=happiness&fps=4&duration=8&size=1024&format=sheet", "MAX_SHEET_PIXELS"),
+    ("from=anger&to=happiness&fps=4&duration=8&size=1024&format=atlas", "MAX_SHEET_PIXELS"),
+    ("emotion=anger&fps=60&duration=8.5&size=250&format=webp", "MAX_WEBP_PIXELS"),
+]
+
+
+@pytest.mark.parametrize(("query", "limit"), OVER_FORMAT_BOUND)
+def test_sheets_and_webp_have_their_own_pixel_bound(client: TestClient, query: str, limit: str) -> None:
+    r = client.get(f"{A}?{query}")
+    doc = r.json()
+    assert r.status_code == 422 and doc["type"].endswith("animation-too-large") and doc["parameter"] == "size"
+    assert limit in doc["detail"] and "16,777,216" in doc["allowed"]
+
+
 BAD_POST = [
     ("", b"time,au,intensity\n0,12,0.5\n1,12,0.5\n0.5,12,0\n", "text/csv", 422, "does not increase"),
     ("", b"time,au,intensity\n0,12,nan\n1,12,0\n", "text/csv", 422, "finite"),

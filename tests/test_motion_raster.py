@@ -15,7 +15,7 @@ from app.api.animation_params import parse_animation
 from app.motion.compose import compose
 from app.pipeline import render
 from app.render.animated_raster import encode_gif, merge_runs
-from app.render.sprites import fill_grid
+from app.render.sprites import fill_grid, sprite_atlas, sprite_sheet
 
 CASES = [
     "emotion=happiness&seed=3&fps=10&size=96",
@@ -151,6 +151,16 @@ def test_grid_filling_keeps_time_and_tiles_exactly(durations: list[int]) -> None
     assert cols * (rows - 1) < len(durations) <= cols * rows
     merged, merged_times = merge_runs(cells, times)
     assert [int(m[0, 0]) for m in merged] == list(range(len(durations))) and merged_times == durations
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.tuples(st.integers(0, 3), st.integers(1, 200)), min_size=1, max_size=30))
+def test_the_atlas_laid_out_without_drawing_is_the_sheets(frames: list[tuple[int, int]]) -> None:
+    pictures = [p for p, _ in frames]
+    durations = [d for _, d in frames]
+    pixels = [np.full((3, 3), 60 * p, dtype=np.uint8) for p in pictures]
+    _, atlas = sprite_sheet(pixels, durations, True, "s.png", "1")
+    assert sprite_atlas(pictures, durations, 3, True, "s.png", "1") == atlas
 
 
 def test_gif_refuses_durations_off_its_clock() -> None:

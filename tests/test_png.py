@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from app.render.png import encode_png, png_mode, rasterize, render_png
+from app.render.png import encode_png, encode_png_strips, png_mode, rasterize, render_png
 from app.render.svg import RenderOptions, render_svg, view_box
 from tests.conftest import ROOT
 from tests.render_fixtures import STRAIGHT_FROM, STRAIGHT_TO, face_scene
@@ -154,3 +154,12 @@ def test_concurrent_calls_agree() -> None:
     with ThreadPoolExecutor(max_workers=4) as pool:
         results = list(pool.map(lambda s: render_png(s, 128, "RGBA"), svgs * 4))
     assert results == expected * 4
+
+
+@pytest.mark.parametrize(("shape", "strip_rows"), [((97, 61), 1), ((97, 61), 10), ((300, 200, 4), 7),
+                                                   ((300, 200, 4), 300)])
+def test_a_png_written_in_strips_is_the_png_written_at_once(shape: tuple[int, ...], strip_rows: int) -> None:
+    rng = np.random.default_rng(5)
+    pixels = np.where(rng.random(shape) < 0.9, 255, rng.integers(0, 256, shape)).astype(np.uint8)
+    strips = (pixels[at:at + strip_rows] for at in range(0, shape[0], strip_rows))
+    assert encode_png_strips(shape[1], shape[0], len(shape) == 2, strips) == encode_png(pixels)

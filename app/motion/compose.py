@@ -12,6 +12,7 @@ Work is checked against `stop` between faces, so a render whose client has left 
 
 from __future__ import annotations
 
+import hashlib
 import json
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -25,7 +26,8 @@ from app.quantities import plain
 from app.render.animated_raster import encode_apng, encode_gif, encode_webp, scene_pixels
 from app.render.animated_svg import render_animated_svg, union_frame
 from app.render.scene import Scene
-from app.render.sprites import sprite_sheet
+from app.render.options import RenderOptions
+from app.render.sprites import sprite_atlas, sprite_sheet
 from app.versions import versions
 
 FRAME_LIST_FORMAT = "facestim.animation/1"
@@ -80,9 +82,13 @@ def _scenes(frames: list[Frame], stop: Callable[[], bool]) -> list[Scene]:
 def _raster(request: AnimationRequest, frames: list[Frame], stop: Callable[[], bool]) -> bytes:
     timing, options = request.timing, request.base.drawing
     shown = frames if not timing.loop else frames[:-1]
+    scenes = union_frame(_scenes(shown, stop))  # equal faces stay one scene: one raster each
+    if request.format == "atlas":
+        return _dumps(sprite_atlas(_pictures(scenes, options, stop), timing.durations(1000), options.size,
+                                   timing.loop, sheet_name(request), __version__))
     pixels: dict[int, np.ndarray] = {}
     images = []
-    for scene in union_frame(_scenes(shown, stop)):  # equal faces stay one scene: one raster each
+    for scene in scenes:
         if id(scene) not in pixels:
             if stop():
                 raise Cancelled
@@ -96,8 +102,19 @@ def _raster(request: AnimationRequest, frames: list[Frame], stop: Callable[[], b
         background = None if options.background is None else _rgb(options.background)
         return encode_gif(images, [10 * d for d in timing.durations(100)], timing.loop, _rgb(options.stroke),
                           background)
-    sheet, atlas = sprite_sheet(images, timing.durations(1000), timing.loop, sheet_name(request), __version__)
-    return sheet if request.format == "sheet" else _dumps(atlas)
+    return sprite_sheet(images, timing.durations(1000), timing.loop, sheet_name(request), __version__)[0]
+
+
+def _pictures(scenes: list[Scene], options: RenderOptions, stop: Callable[[], bool]) -> list[bytes]:
+    """Each scene's pixels by their digest, one raster held at a time: the atlas needs to know
+    which frames look the same, not the pixels."""
+    digests: dict[int, bytes] = {}
+    for scene in scenes:
+        if id(scene) not in digests:
+            if stop():
+                raise Cancelled
+            digests[id(scene)] = hashlib.sha256(scene_pixels(scene, options).tobytes()).digest()
+    return [digests[id(scene)] for scene in scenes]
 
 
 def sheet_name(request: AnimationRequest) -> str:

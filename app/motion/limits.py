@@ -9,6 +9,11 @@ error names the limit it met, so a client knows what to change.
              frames of 256 px, 128 of 512 px, 32 of 1024 px); a sprite sheet of that
              many pixels is at most 7,900 px on a side, within the 16,384 px texture
              limit of desktop GPUs
+    sheet    a sprite sheet at most MAX_SHEET_PIXELS (2^24: 16 frames of 1024 px, 64 of
+             512 px, 256 of 256 px), so that a sheet stays within about 100 MB and a
+             second of CPU while drawn: its frames are held until it is encoded
+    webp     a WebP at most MAX_WEBP_PIXELS (2^24): its encoder spends twice the CPU of
+             APNG on a pixel
     series   at most MAX_SERIES_ROWS rows and MAX_SERIES_COLUMNS columns (an OpenFace
              file with every output has 714 columns; py-feat's about 700)
 
@@ -25,6 +30,8 @@ from app.quantities import bounded
 
 MAX_FRAMES = 600
 MAX_PIXELS = 2**25
+MAX_SHEET_PIXELS = 2**24  # the atlas describes the sheet, so it has the sheet's bound
+MAX_WEBP_PIXELS = 2**24
 MAX_SERIES_ROWS = 100_000
 MAX_SERIES_COLUMNS = 2_000
 DURATION_RANGE = (0.1, 30.0)  # seconds

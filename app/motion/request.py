@@ -11,7 +11,8 @@ The base is the face: its identity and drawing options, and what it shows at the
 expression's whole expression; a transition's peak intensity and rule set; a series' rule
 set). It is normalized to what the motion uses, so two requests that animate the same faces
 compare equal. Validated where it is made, cost included: the raster formats draw frames x
-size^2 pixels, at most MAX_PIXELS; a GIF cannot show frames under 20 ms. The key is built
+size^2 pixels, at most MAX_PIXELS (fewer for WebP and sprite sheets); a GIF cannot show
+frames under 20 ms. The key is built
 like a face's (app.versions.make_key), from the canonical parameters - for a series, from
 the resampled per-frame vectors (their hash), so the same motion gives the same key whatever
 file it came in.
@@ -26,7 +27,7 @@ from typing import Any, ClassVar
 
 from app.errors import InputError
 from app.grammar.expression_spec import ExpressionSpec
-from app.motion.limits import MAX_PIXELS, MotionError, TooMuchWork
+from app.motion.limits import MAX_PIXELS, MAX_SHEET_PIXELS, MAX_WEBP_PIXELS, MotionError, TooMuchWork
 from app.motion.profile import Profile
 from app.motion.schedule import Frame, expression_frames, series_frames, transition_frames
 from app.motion.series import Series, SeriesOptions
@@ -37,6 +38,9 @@ from app.versions import make_key
 
 FORMATS = ("svg", "apng", "webp", "gif", "sheet", "atlas", "json")
 RASTER = ("apng", "webp", "gif", "sheet", "atlas")
+# The formats with a tighter pixel bound than MAX_PIXELS (app/motion/limits.py says why).
+PIXEL_LIMITS = {"webp": (MAX_WEBP_PIXELS, "MAX_WEBP_PIXELS"), "sheet": (MAX_SHEET_PIXELS, "MAX_SHEET_PIXELS"),
+                "atlas": (MAX_SHEET_PIXELS, "MAX_SHEET_PIXELS")}
 MEDIA_TYPES = {"svg": "image/svg+xml", "apng": "image/apng", "webp": "image/webp", "gif": "image/gif",
                "sheet": "image/png", "atlas": "application/json", "json": "application/json"}
 IDENTITY_AND_DRAWING = ("seed", "population", "asymmetry", "ruleset", "size", "stroke", "background", "line_width",
@@ -120,11 +124,12 @@ class AnimationRequest:
         if self.format in RASTER:
             size = self.base.drawing.size
             pixels = self.timing.frame_count * size**2
-            if pixels > MAX_PIXELS:
+            limit, name = PIXEL_LIMITS.get(self.format, (MAX_PIXELS, "MAX_PIXELS"))
+            if pixels > limit:
                 raise TooMuchWork(f"{self.timing.frame_count} frames of {size} x {size} px are {pixels:,} pixels; "
-                                  f"at most {MAX_PIXELS:,}", field="size", value=size,
-                                  allowed=f"frames x size^2 at most {MAX_PIXELS:,} (a smaller size, fewer fps or "
-                                  "a shorter duration; or format=svg)")
+                                  f"format={self.format} allows at most {limit:,} ({name})", field="size",
+                                  value=size, allowed=f"frames x size^2 at most {limit:,} for format={self.format} "
+                                  "(a smaller size, fewer fps or a shorter duration; or format=svg)")
 
     @property
     def kind(self) -> str:

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import struct
 import zlib
+from collections.abc import Iterable
 from typing import Literal
 
 import numpy as np
@@ -104,6 +105,27 @@ def encode_png(pixels: np.ndarray, level: int = COMPRESS_LEVEL) -> bytes:
     header = struct.pack(">IIBBBBB", width, height, 8, _COLOUR_TYPES[pixels.ndim], 0, 0, 0)
     return (_SIGNATURE + _chunk(b"IHDR", header) + _chunk(b"IDAT", zlib.compress(rows.tobytes(), level))
             + _chunk(b"IEND", b""))
+
+
+def encode_png_strips(width: int, height: int, grey: bool, strips: Iterable[np.ndarray],
+                      level: int = COMPRESS_LEVEL) -> bytes:
+    """The bytes encode_png gives for the image the strips stack into (each (rows, width) grey
+    or (rows, width, 4) RGBA, top to bottom), holding one strip at a time: a large image is
+    never in memory whole, nor its filtered copy. Deflate fed in pieces without flushing
+    writes what it writes fed at once."""
+    compressor = zlib.compressobj(level)
+    idat, done = [], 0
+    for strip in strips:
+        strip = np.ascontiguousarray(strip, dtype=np.uint8)
+        rows = np.zeros((strip.shape[0], 1 + width * (1 if grey else 4)), dtype=np.uint8)
+        rows[:, 1:] = strip.reshape(strip.shape[0], -1)
+        idat.append(compressor.compress(rows.tobytes()))
+        done += strip.shape[0]
+    if done != height:
+        raise ValueError(f"the strips have {done} rows; the image has {height}")
+    idat.append(compressor.flush())
+    header = struct.pack(">IIBBBBB", width, height, 8, 0 if grey else 6, 0, 0, 0)
+    return _SIGNATURE + _chunk(b"IHDR", header) + _chunk(b"IDAT", b"".join(idat)) + _chunk(b"IEND", b"")
 
 
 def render_png(svg: bytes, size: int, mode: PngMode = "L") -> bytes:
