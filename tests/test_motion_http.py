@@ -204,3 +204,31 @@ def test_every_bad_parameter_is_reported_at_once_and_before_the_limits(client: T
     assert client.post(f"{A}?fps=0", content=body, headers={"Content-Type": "text/csv"}).json()["parameter"] == "fps"  # before the body
     problem = client.post(A, content=body, headers={"Content-Type": "text/csv"}).json()
     assert problem["status"] == 422 and problem["type"].endswith("/invalid-series") and problem["parameter"] == "body"
+
+
+def test_reading_a_series_waits_for_a_render_slot(monkeypatch) -> None:
+    import threading
+
+    import anyio
+    running, most = [0], [0]
+    lock = threading.Lock()
+
+    def parse(raw: bytes, body: bytes, json_body: bool | None) -> bytes:
+        with lock:
+            running[0] += 1
+            most[0] = max(most[0], running[0])
+        threading.Event().wait(0.02)  # long enough for the others to start, were they let in
+        with lock:
+            running[0] -= 1
+        return body
+
+    monkeypatch.setattr(animation_routes, "parse_series_animation", parse)
+    animator = animation_routes.Animator(slots=1)
+
+    async def four() -> None:
+        async with anyio.create_task_group() as group:
+            for k in range(4):
+                group.start_soon(animator.parse, b"", bytes([k]), False)
+
+    anyio.run(four)
+    assert most[0] == 1

@@ -252,3 +252,37 @@ def test_any_body_is_read_or_refused_with_a_domain_error(body: bytes, source: st
         assert str(exc) and exc.field == "body"
         return
     assert np.isfinite(series.percent).all() and not math.isnan(series.timing.duration)
+
+
+TOOL_FILES = [
+    (lambda: openface_csv([{"t": 0.0, "aus": {12: 3.0}}, {"t": 0.5, "aus": {12: 1.0}}]),
+     lambda i, h: h in ("timestamp", "success", "confidence", "face_id") or h.endswith("_r")),
+    (lambda: pyfeat_csv([{"frame": 0, "score": 0.9, "aus": {12: 0.5}}, {"frame": 1, "score": 0.9}]),
+     lambda i, h: i == 0 or h in ("frame", "FaceScore") or h[:2] == "AU" and h[2:].isdigit()),
+]
+
+
+@pytest.mark.parametrize(("make", "used"), TOOL_FILES)
+def test_a_tools_file_is_read_keeping_only_the_columns_its_reader_uses(make, used, monkeypatch) -> None:
+    from app.motion import series, tables
+    kept: list[tuple[int, ...]] = []
+    real = tables.read_csv
+
+    def recording(text: str, choose=tables.every_column) -> tables.Table:
+        table = real(text, choose)
+        kept.append(tuple(table.fields))
+        return table
+
+    monkeypatch.setattr(series, "read_csv", recording)
+    body = make()
+    read(body, SeriesOptions(source_fps=30.0))
+    header = [h.strip() for h in body.decode().splitlines()[0].split(",")]
+    assert kept == [tuple(i for i, h in enumerate(header) if used(i, h))]
+    assert len(kept[0]) < len(header) / 10
+
+
+@pytest.mark.parametrize("text", ["a,b\r\n1,2\r\n1\r\n", "a,b\n1,2\n1,2,3\n", "a,b\r1,2\r1\r"])
+def test_every_row_is_checked_even_where_no_column_is_kept(text: str) -> None:
+    from app.motion.tables import read_csv
+    with pytest.raises(MotionError, match="line 3 has"):
+        read_csv(text, lambda header: [0])

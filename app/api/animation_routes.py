@@ -6,9 +6,9 @@
 
 GET answers are immutable and kept in the service's byte cache with the faces (one memory
 budget), and a matching If-None-Match is answered 304 before anything is drawn. POST
-answers carry their key as ETag but are not stored (like the other POST exports). A render
-runs in a worker thread, at most RENDER_SLOTS at once, and stops between faces when the
-client disconnects. Binary answers of a series list the units the model ignored in
+answers carry their key as ETag but are not stored (like the other POST exports). A render,
+and the reading of a posted series, runs in a worker thread, at most RENDER_SLOTS at once,
+and a render stops between faces when the client disconnects. Binary answers of a series list the units the model ignored in
 `Facestim-Ignored-Units`; the frame list (format=json) holds them with the rest of the
 series' report. Domain errors are answered as problems by `app.api.problems`.
 """
@@ -44,11 +44,19 @@ class Animator:
         self.slots = slots
         self._limiter: anyio.CapacityLimiter | None = None
 
-    async def render(self, request: Request, animation: AnimationRequest) -> Animation | None:
-        """The composed animation, or None when the client left while it was drawn."""
+    def _slots(self) -> anyio.CapacityLimiter:
         if self._limiter is None:  # created in the event loop that uses it
             self._limiter = anyio.CapacityLimiter(self.slots)
-        limiter = self._limiter
+        return self._limiter
+
+    async def parse(self, raw: bytes, body: bytes, json_body: bool | None) -> AnimationRequest:
+        """The series animation in `body`, read in a slot of the renders: reading a large table
+        costs as much memory and time as drawing."""
+        return await anyio.to_thread.run_sync(parse_series_animation, raw, body, json_body, limiter=self._slots())
+
+    async def render(self, request: Request, animation: AnimationRequest) -> Animation | None:
+        """The composed animation, or None when the client left while it was drawn."""
+        limiter = self._slots()
         gone = threading.Event()
         result: list[Animation] = []
         failed: list[Exception] = []
@@ -101,8 +109,7 @@ def add_animation_routes(app: FastAPI, cache: ByteLRU) -> None:
 
     async def series_animation(request: Request) -> Response:
         payload = await request.body()
-        query = await anyio.to_thread.run_sync(parse_series_animation, request.scope["query_string"], payload,
-                                               _body_kind(request))
+        query = await animator.parse(request.scope["query_string"], payload, _body_kind(request))
         etag = f'"{query.key}"'
         if not_modified(request, etag):
             return not_modified_response(etag, NO_STORE)

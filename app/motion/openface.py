@@ -43,6 +43,12 @@ def looks_like(header: tuple[str, ...]) -> bool:
     return any(unit_of(h, suffix="_r") is not None for h in header) or "timestamp" in header and "success" in header
 
 
+def columns(header: tuple[str, ...]) -> list[int]:
+    """The columns `read` uses: intensities, time, tracking and face."""
+    used = ("timestamp", "success", "confidence", "face_id")
+    return [i for i, h in enumerate(header) if h in used or unit_of(h, suffix="_r") is not None]
+
+
 def read(table: Table, min_confidence: float, face_id: int | None) -> Recorded:
     header = table.header
     unknown = [h for h in header if not _KNOWN.fullmatch(h)]
@@ -64,7 +70,7 @@ def read(table: Table, min_confidence: float, face_id: int | None) -> Recorded:
                           "FeatureExtraction output with -aus (AU01_r ... AU45_r)")
     table = _one_face(table, face_id)
     drawn, ignored = split_units(intensity)
-    values = np.empty((len(table.rows), len(drawn)))
+    values = np.empty((table.size, len(drawn)))
     for j, unit in enumerate(drawn):
         column = table.numbers(intensity[unit])
         check_range(column, INTENSITY_MAX, table.lines, intensity[unit])
@@ -99,4 +105,4 @@ def _one_face(table: Table, face_id: int | None) -> Table:
     if face_id not in faces:
         raise SeriesError(f"face_id {face_id} is not in the file", f"one of {', '.join(map(str, faces[:10]))}")
     keep = np.flatnonzero(ids == face_id).tolist()
-    return Table(table.header, [table.rows[k] for k in keep], [table.lines[k] for k in keep])
+    return table.rows(keep)

@@ -47,6 +47,11 @@ def looks_like(header: tuple[str, ...]) -> bool:
     return any(unit_of(h) is not None for h in header) and ("FaceScore" in header or "frame" in header)
 
 
+def columns(header: tuple[str, ...]) -> list[int]:
+    """The columns `read` uses: pandas' index, frame, the units and the face score."""
+    return [i for i, h in enumerate(header) if i == 0 or h in ("frame", "FaceScore") or unit_of(h) is not None]
+
+
 def read(table: Table, min_confidence: float, source_fps: float | None) -> Recorded:
     table = _without_index(table)
     header = table.header
@@ -90,9 +95,9 @@ def _without_index(table: Table) -> Table:
         return table
     if header[0] == "frame":
         other = header.index("frame", 1)
-        if any(_number(row[0]) != _number(row[other]) for row in table.rows):
+        if any(_number(a) != _number(b) for a, b in zip(table.column(0), table.column(other))):
             raise SeriesError("the file has two frame columns that differ", "one frame column")
-    return Table(header[1:], [row[1:] for row in table.rows], table.lines)
+    return table.without_first_column()
 
 
 def _number(text: str) -> float | str:

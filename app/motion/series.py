@@ -24,7 +24,7 @@ from app.grammar.emotions import emotion_catalogue
 from app.motion import longform, openface, pyfeat
 from app.motion.limits import MotionError, SeriesError, number
 from app.motion.recorded import Recorded
-from app.motion.tables import decode, read_csv
+from app.motion.tables import ColumnChoice, decode, every_column, read_csv
 from app.motion.timing import Timing, timing_for_span
 
 SOURCES = ("auto", "openface", "py-feat", "long")
@@ -91,8 +91,8 @@ def read(body: bytes, options: SeriesOptions, json_body: bool | None = None) -> 
         if options.source not in ("auto", "long"):
             raise SeriesError(f"a JSON body is the long form, not {options.source}", "source=long or auto")
         return longform.read_json(text)
-    table = read_csv(text)
-    source = options.source if options.source != "auto" else detect(table.header)
+    table = read_csv(text, lambda header: COLUMNS.get(_source(options, header), every_column)(header))
+    source = _source(options, table.header)
     if source == "openface":
         return openface.read(table, options.min_confidence, options.face_id)
     if options.face_id is not None:
@@ -100,6 +100,14 @@ def read(body: bytes, options: SeriesOptions, json_body: bool | None = None) -> 
     if source == "py-feat":
         return pyfeat.read(table, options.min_confidence, options.source_fps)
     return longform.read_table(table)
+
+
+def _source(options: SeriesOptions, header: tuple[str, ...]) -> str:
+    return options.source if options.source != "auto" else detect(header)
+
+
+# The columns each tool's reader uses; the long form uses all three.
+COLUMNS: dict[str, ColumnChoice] = {"openface": openface.columns, "py-feat": pyfeat.columns}
 
 
 def detect(header: tuple[str, ...]) -> str:
