@@ -1076,7 +1076,7 @@ paths:
       summary: The source study's analysis of answers to a form set
       tags:
       - forms
-      description: "Confusion matrix, recognition by emotion and intensity, by sex and by age group, and the consistency of repeated items. Rows that cannot be used are listed in rejected_rows, not treated as errors."
+      description: "Confusion matrix, recognition by emotion and intensity, by sex and by age group, and the consistency of repeated items. Rows that cannot be used are counted in rejected_by_reason and the first 100 listed in rejected_rows, not treated as errors."
       parameters:
       - name: format
         in: query
@@ -2855,6 +2855,7 @@ components:
       - by_sex
       - by_age
       - consistency
+      - rejected_by_reason
       - rejected_rows
       properties:
         set_key:
@@ -2876,6 +2877,8 @@ components:
           items:
             type: object
         consistency:
+          type: object
+        rejected_by_reason:
           type: object
         rejected_rows:
           type: array

@@ -45,6 +45,7 @@ class Settings:
     max_export_pixels: int = 2**30  # images x pixels of one ZIP export (422 beyond): 4,096 faces at 512 px
     exports_per_worker: int = 1  # ZIP exports rendered at once per worker (503 with Retry-After beyond)
     max_analysis_cells: int = 5_000_000  # answer rows x (age groups + 1) of one analysis (422 beyond)
+    max_answer_rows: int = 40_000  # answer rows of one analysis, about a second of CPU (422 beyond)
     max_form_items: int = 20_000  # items over all versions of one form set (422 beyond)
     # FACESTIM_DATABASE_URL (may hold a password, hence repr=False); None: SQLite in data_dir
     database_url: str | None = field(default=None, repr=False)
@@ -67,6 +68,7 @@ _INT_VARS: dict[str, tuple[str, int, int]] = {
     "FACESTIM_MAX_EXPORT_PIXELS": ("max_export_pixels", 1024, 2**40),
     "FACESTIM_EXPORTS_PER_WORKER": ("exports_per_worker", 1, 64),
     "FACESTIM_MAX_ANALYSIS_CELLS": ("max_analysis_cells", 1000, 10**10),
+    "FACESTIM_MAX_ANSWER_ROWS": ("max_answer_rows", 100, 10**8),
     "FACESTIM_MAX_FORM_ITEMS": ("max_form_items", 100, 10**7),
 }
 _UNITS = {"k": 1024, "m": 1024**2, "g": 1024**3}

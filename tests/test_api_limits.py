@@ -53,6 +53,24 @@ def test_an_analysis_over_the_cell_budget_is_refused() -> None:
     assert r.status_code == 422 and "FACESTIM_MAX_ANALYSIS_CELLS" in r.json()["detail"]
 
 
+def _answers(rows: int, as_list: bool) -> str | list[dict]:
+    if as_list:
+        return [{"respondent": f"r{i}", "item_id": "v01-p01", "answer": "fear"} for i in range(rows)]
+    return "respondent,item_id,answer\n" + "".join(f"r{i},v01-p01,fear\n" for i in range(rows))
+
+
+@pytest.mark.parametrize("as_list", [False, True])
+def test_an_analysis_over_the_row_bound_is_refused_naming_it(as_list: bool) -> None:
+    client = TestClient(create_app(Settings(secret=TEST_SECRET, max_answer_rows=300)))
+    r = client.post("/v1/analysis", content=json.dumps({"spec": {}, "answers": _answers(310, as_list)}),
+                    headers=JSON)
+    doc = r.json()
+    assert r.status_code == 422 and doc["type"].endswith("analysis-too-large") and doc["parameter"] == "answers"
+    assert "FACESTIM_MAX_ANSWER_ROWS" in doc["detail"] and "300" in doc["allowed"]
+    assert client.post("/v1/analysis", content=json.dumps({"spec": {}, "answers": _answers(290, as_list)}),
+                       headers=JSON).status_code == 200
+
+
 def test_a_second_export_at_once_is_told_to_come_back(app) -> None:
     from app.api.form_params import FormsQuery, form_spec
 

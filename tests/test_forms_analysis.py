@@ -11,7 +11,7 @@ from collections.abc import Callable
 import pytest
 
 from app.forms.analysis import age_group, age_labels, analyse, consistency_bin
-from app.forms.answers import AnswerFormatError
+from app.forms.answers import LISTED_REJECTED_ROWS, AnswerFormatError
 from app.forms.design import FormItem, FormSet, FormSpec, build_form_set
 from app.forms.vocabulary import EMOTIONS
 
@@ -285,3 +285,16 @@ def test_an_oversized_field_is_an_answer_format_error() -> None:
     form_set = build_form_set(FormSpec(versions=1), fake_face_key)
     with pytest.raises(AnswerFormatError, match="cannot be read"):
         analyse("respondent,version,position,answer\nr1,1,1," + "x" * 140_000 + "\n", form_set)
+
+
+@pytest.mark.parametrize(("bad", "kind"), [("xyz", "unknown-answer"), ("", "no-respondent")])
+def test_rejected_rows_are_all_counted_and_the_first_hundred_listed(bad: str, kind: str) -> None:
+    form_set = build_form_set(FormSpec(), lambda params: "k")
+    rows = [{"respondent": f"r{i}" if bad else "", "version": 1, "position": 1, "answer": bad or "fear"}
+            for i in range(250)]
+    rows.append({"respondent": "ok", "version": 99, "position": 1, "answer": "fear"})
+    result = analyse(rows, form_set)
+    assert result.counts.rejected_rows == 251
+    assert result.rejected_by_reason == {kind: 250, "unknown-version": 1}
+    assert [r.row for r in result.rejected_rows] == list(range(1, LISTED_REJECTED_ROWS + 1))
+    assert len(result.to_csv()["rejected_rows.csv"].splitlines()) == LISTED_REJECTED_ROWS + 1

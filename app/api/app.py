@@ -58,7 +58,7 @@ def create_app(config: Settings | None = None) -> FastAPI:
     tokens = Tokens(load_secret(config.secret, Path(config.data_dir)))
     service = Service(body_bytes, tokens, config.max_zip_images, max_export_pixels=config.max_export_pixels,
                       exports_per_worker=config.exports_per_worker, max_form_items=config.max_form_items,
-                      max_analysis_cells=config.max_analysis_cells)
+                      max_analysis_cells=config.max_analysis_cells, max_answer_rows=config.max_answer_rows)
     service.cache = observe.ObservedLRU(service.cache.max_bytes)  # notes hits and misses for the log
     metrics = Metrics()
     service.on_render = metrics.rendered

@@ -109,8 +109,10 @@ class ExportStream:
 class Service:
     def __init__(self, cache_bytes: int, tokens: Tokens, max_zip_images: int = 5000, *,
                  max_export_pixels: int = 2**30, exports_per_worker: int = 1, render_workers: int = 2,
-                 max_form_items: int = 20_000, max_analysis_cells: int = 5_000_000) -> None:
+                 max_form_items: int = 20_000, max_analysis_cells: int = 5_000_000,
+                 max_answer_rows: int = 40_000) -> None:
         self.max_form_items, self.max_analysis_cells = max_form_items, max_analysis_cells
+        self.max_answer_rows = max_answer_rows
         self.cache = ByteLRU(cache_bytes)
         self.tokens = tokens
         self.max_zip_images = max_zip_images
@@ -227,6 +229,11 @@ class Service:
 
     def analysis(self, request: AnalysisRequest, query: AnalysisQuery) -> Body:
         rows = len(request.answers) if isinstance(request.answers, list) else request.answers.count("\n") + 1
+        if rows > self.max_answer_rows:
+            raise Problem(422, "analysis-too-large", "Analysis too large",
+                          (Issue("answers", f"the answers have {rows} rows; at most {self.max_answer_rows} "
+                                 "(FACESTIM_MAX_ANSWER_ROWS)", value=str(rows),
+                                 allowed=f"at most {self.max_answer_rows} rows per request"),))
         cells = rows * (len(request.age_bins) + 1)
         if cells > self.max_analysis_cells:
             raise Problem(422, "analysis-too-large", "Analysis too large",

@@ -159,8 +159,8 @@ def _analysis_operation() -> dict[str, Any]:
         "operationId": "analysis", "summary": "The source study's analysis of answers to a form set",
         "tags": ["forms"],
         "description": "Confusion matrix, recognition by emotion and intensity, by sex and by age group, and "
-                       "the consistency of repeated items. Rows that cannot be used are listed in "
-                       "rejected_rows, not treated as errors.",
+                       "the consistency of repeated items. Rows that cannot be used are counted in "
+                       "rejected_by_reason and the first 100 listed in rejected_rows, not treated as errors.",
         "parameters": _query_params(ANALYSIS_QUERY),
         "requestBody": {"required": True, "content": {"application/json": {
             "schema": {"$ref": "#/components/schemas/AnalysisRequest"}}}},

@@ -102,5 +102,5 @@ RESPONSE_SCHEMAS: dict[str, Any] = {
     "Ready": _obj({"status": {"const": "ready"}}),
     "Analysis": _obj({"set_key": _STR, "counts": _OBJ, "confusion": _OBJ, "recognition": _array(_OBJ),
                       "by_sex": _array(_OBJ), "by_age": _array(_OBJ), "consistency": _OBJ,
-                      "rejected_rows": _array(_OBJ)}),
+                      "rejected_by_reason": _OBJ, "rejected_rows": _array(_OBJ)}),
 }

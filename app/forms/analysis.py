@@ -150,7 +150,7 @@ def _counts(form_set: FormSet, parsed: ParsedAnswers, test: list[Answer]) -> Cou
     missing = sum(a.answer is None for a in test)
     return Counts(respondents=len(parsed.respondents), answers=len(test) - missing, missing=missing,
                   absent=absent, practice_excluded=len(parsed.answers) - len(test),
-                  rejected_rows=len(parsed.rejected))
+                  rejected_rows=parsed.rejected_count)
 
 
 def _groups(always: Sequence[str], optional: Sequence[str], present: set[str]) -> list[str]:
@@ -184,5 +184,6 @@ def analyse(answers: str | bytes | Iterable[Mapping], form_set: FormSet, age_bin
         by_sex=_by_group(scored, {r.id: r.sex for r in respondents}, sexes, emotions),
         by_age=_by_group(scored, age_of, ages, emotions),
         consistency=_consistency(form_set, parsed, sexes, ages, age_of),
+        rejected_by_reason=dict(sorted(parsed.rejected_by_reason.items())),
         rejected_rows=parsed.rejected,
     )

@@ -5,8 +5,9 @@ columns respondent, age, sex, version, position or item_id, and answer. Headers 
 ignoring case, surrounding space and '-'/' ' versus '_', and a few common aliases
 (participant, gender, response...). CSV may be comma-, semicolon- or tab-separated.
 
-Nothing is dropped silently: a row that cannot be used is returned in `rejected` with its
-row number and the reason. An empty answer is kept as a missing answer.
+Nothing is dropped silently: a row that cannot be used is counted by its kind of reason,
+and the first LISTED_REJECTED_ROWS of them are returned in `rejected` with their row number,
+values and the reason. An empty answer is kept as a missing answer.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+from collections import Counter
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 
@@ -34,6 +36,9 @@ _ALIASES: dict[str, tuple[str, ...]] = {
 }
 _COLUMN = {alias: name for name, aliases in _ALIASES.items() for alias in aliases}
 AGE_RANGE = (0, 130)
+# Rejected rows listed in full; the rest are counted by reason. A file of the wrong layout would
+# otherwise be answered with every row of it, larger than the file itself.
+LISTED_REJECTED_ROWS = 100
 UNSPECIFIED = "unspecified"
 # "unspecified" is a participant's "prefer not to say" (the study export writes it so); it reads as a
 # blank cell does. Any other text is "other".
@@ -77,11 +82,15 @@ class Answer:
 class ParsedAnswers:
     respondents: dict[str, Respondent] = field(default_factory=dict)
     answers: list[Answer] = field(default_factory=list)
-    rejected: list[RejectedRow] = field(default_factory=list)
+    rejected: list[RejectedRow] = field(default_factory=list)  # the first LISTED_REJECTED_ROWS
+    rejected_count: int = 0
+    rejected_by_reason: Counter[str] = field(default_factory=Counter)
 
 
 class _Reject(Exception):
-    pass
+    def __init__(self, kind: str, message: str) -> None:
+        super().__init__(message)
+        self.kind = kind  # the reason without the row's values, to count rejections by
 
 
 def _header(name: object) -> str:
@@ -146,9 +155,9 @@ def _int(value: str, what: str) -> int:
     try:
         number = float(text)
     except ValueError:
-        raise _Reject(f"{what} {value!r} is not a number") from None
+        raise _Reject("not-a-number", f"{what} {value!r} is not a number") from None
     if not math.isfinite(number) or number != int(number):
-        raise _Reject(f"{what} {value!r} is not a whole number")
+        raise _Reject("not-a-whole-number", f"{what} {value!r} is not a whole number")
     return int(number)
 
 
@@ -166,35 +175,35 @@ class _Checker:
         position_text = record.get("position", "")
         version = _int(version_text, "version") if version_text else None
         if version is not None and not 1 <= version <= versions:
-            raise _Reject(f"unknown version {version}; the set has versions 1..{versions}")
+            raise _Reject("unknown-version", f"unknown version {version}; the set has versions 1..{versions}")
         if item_id:
             item = self.by_id.get(item_id.lower())
             if item is None:
-                raise _Reject(f"unknown item_id {item_id!r}")
+                raise _Reject("unknown-item", f"unknown item_id {item_id!r}")
             if version is not None and version != item.version:
-                raise _Reject(f"item_id {item_id} is in version {item.version}, not version {version}")
+                raise _Reject("item-not-in-version", f"item_id {item_id} is in version {item.version}, not version {version}")
             if position_text and _int(position_text, "position") != item.position:
-                raise _Reject(f"item_id {item_id} is at position {item.position}, not {position_text}")
+                raise _Reject("item-not-at-position", f"item_id {item_id} is at position {item.position}, not {position_text}")
             return item
         if version is None:
-            raise _Reject("version is empty and there is no item_id")
+            raise _Reject("no-version", "version is empty and there is no item_id")
         if not position_text:
-            raise _Reject("position is empty and there is no item_id")
+            raise _Reject("no-position", "position is empty and there is no item_id")
         items = self.form_set.version(version).items
         position = _int(position_text, "position")
         if not 1 <= position <= len(items):
-            raise _Reject(f"position {position} is out of range; version {version} has positions 1..{len(items)}")
+            raise _Reject("position-out-of-range", f"position {position} is out of range; version {version} has positions 1..{len(items)}")
         return items[position - 1]
 
     def respondent(self, record: dict[str, str], item: FormItem) -> Respondent:
         rid = record.get("respondent", "")
         if not rid:
-            raise _Reject("respondent is empty")
+            raise _Reject("no-respondent", "respondent is empty")
         age = None
         if record.get("age"):
             age = _number(record["age"])
             if not AGE_RANGE[0] <= age <= AGE_RANGE[1]:
-                raise _Reject(f"age {record['age']} is out of range {AGE_RANGE[0]}..{AGE_RANGE[1]}")
+                raise _Reject("age-out-of-range", f"age {record['age']} is out of range {AGE_RANGE[0]}..{AGE_RANGE[1]}")
         sex_text = record.get("sex", "").casefold()
         sex = _SEXES.get(sex_text, "other" if sex_text else UNSPECIFIED)
         new = Respondent(rid, age, sex, item.version)
@@ -205,7 +214,7 @@ class _Checker:
         for what, blank in (("version", None), ("age", None), ("sex", UNSPECIFIED)):
             was, now = getattr(known, what), getattr(new, what)
             if blank not in (was, now) and was != now:
-                raise _Reject(f"{what} {_show(now)} differs from {_show(was)} given earlier for respondent "
+                raise _Reject(f"conflicting-{what}", f"{what} {_show(now)} differs from {_show(was)} given earlier for respondent "
                               f"{rid} (first row {self.respondent_row[rid]})")
         return Respondent(rid, known.age if known.age is not None else age,
                           known.sex if known.sex != UNSPECIFIED else sex, known.version)
@@ -213,17 +222,21 @@ class _Checker:
     def check(self, row: int, line: int | None, record: dict[str, str]) -> None:
         try:
             if "__extra__" in record:
-                raise _Reject(f"row has {record['__extra__']} more field(s) than the header")
+                raise _Reject("extra-fields", f"row has {record['__extra__']} more field(s) than the header")
             item = self.item(record)
             respondent = self.respondent(record, item)
             answer = _answer(record.get("answer", ""))
             first = self.first_row.get((respondent.id, item.item_id))
             if first is not None:
-                raise _Reject(f"duplicate answer for respondent {respondent.id} and item {item.item_id} "
+                raise _Reject("duplicate-answer", f"duplicate answer for respondent {respondent.id} and item {item.item_id} "
                               f"(first given at row {first})")
         except _Reject as reason:
-            values = {k: v for k, v in record.items() if k != "__extra__"}
-            self.parsed.rejected.append(RejectedRow(row=row, line=line, reason=str(reason), values=values))
+            parsed = self.parsed
+            parsed.rejected_count += 1
+            parsed.rejected_by_reason[reason.kind] += 1
+            if len(parsed.rejected) < LISTED_REJECTED_ROWS:
+                values = {k: v for k, v in record.items() if k != "__extra__"}
+                parsed.rejected.append(RejectedRow(row=row, line=line, reason=str(reason), values=values))
             return
         self.first_row[(respondent.id, item.item_id)] = row
         self.respondent_row.setdefault(respondent.id, row)
@@ -235,9 +248,9 @@ def _number(value: str) -> float:
     try:
         number = float(value.replace(",", "."))  # decimal commas, as in Brazilian spreadsheets
     except ValueError:
-        raise _Reject(f"age {value!r} is not a number") from None
+        raise _Reject("age-not-a-number", f"age {value!r} is not a number") from None
     if not math.isfinite(number):
-        raise _Reject(f"age {value!r} is not a number")
+        raise _Reject("age-not-a-number", f"age {value!r} is not a number")
     return number
 
 
@@ -252,7 +265,7 @@ def _answer(text: str) -> str | None:
         return None
     emotion = normalize_answer(text)
     if emotion is None:
-        raise _Reject(f"unknown answer {text!r}; allowed: {', '.join(ANSWER_CHOICES)} or a synonym")
+        raise _Reject("unknown-answer", f"unknown answer {text!r}; allowed: {', '.join(ANSWER_CHOICES)} or a synonym")
     return emotion
 
 

@@ -93,7 +93,8 @@ class Analysis(BaseModel):
     by_sex: list[GroupCell]
     by_age: list[GroupCell]
     consistency: Consistency
-    rejected_rows: list[RejectedRow]
+    rejected_by_reason: dict[str, int]  # every rejected row, by kind of reason
+    rejected_rows: list[RejectedRow]  # the first LISTED_REJECTED_ROWS of them (counts.rejected_rows: all)
 
     def to_dict(self) -> dict[str, Any]:
         return self.model_dump(mode="json")
