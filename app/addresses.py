@@ -39,6 +39,11 @@ def face_of(item: FormItem, fmt: str) -> FaceRequest:
     return _request(tuple(sorted(item.params.items())), fmt)
 
 
+def _key(item: FormItem, fmt: str) -> str:
+    """The key of the item's face in a format: in its own format, the key the item holds."""
+    return item.key if fmt == item.params.get("format") else face_of(item, fmt).key
+
+
 @dataclass(frozen=True)
 class OpaqueAddresses:
     root: str
@@ -50,7 +55,7 @@ class OpaqueAddresses:
         return f"{self.root}/v1/stimuli/{self.tokens.seal('stimulus', face.query_string())}.{fmt}"
 
     def file(self, item: FormItem, fmt: str) -> str:
-        return f"images/{fmt}/{self.tokens.etag(face_of(item, fmt).key)[:STIMULUS_NAME_CHARS]}.{fmt}"
+        return f"images/{fmt}/{self.tokens.etag(_key(item, fmt))[:STIMULUS_NAME_CHARS]}.{fmt}"
 
 
 @dataclass(frozen=True)
@@ -64,4 +69,4 @@ class ReadableAddresses:
         return url if _is_absolute(url) else f"{self.root}{url}"
 
     def file(self, item: FormItem, fmt: str) -> str:
-        return f"images/{fmt}/{face_of(item, fmt).key}.{fmt}"
+        return f"images/{fmt}/{_key(item, fmt)}.{fmt}"

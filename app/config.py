@@ -46,7 +46,7 @@ class Settings:
     exports_per_worker: int = 1  # ZIP exports rendered at once per worker (503 with Retry-After beyond)
     max_analysis_cells: int = 5_000_000  # answer rows x (age groups + 1) of one analysis (422 beyond)
     max_answer_rows: int = 40_000  # answer rows of one analysis, about a second of CPU (422 beyond)
-    max_form_items: int = 20_000  # items over all versions of one form set (422 beyond)
+    max_form_items: int = 4_000  # items over all versions of one form set, about a second (422 beyond)
     # FACESTIM_DATABASE_URL (may hold a password, hence repr=False); None: SQLite in data_dir
     database_url: str | None = field(default=None, repr=False)
 

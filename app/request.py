@@ -21,7 +21,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Any
-from urllib.parse import urlencode
 
 from app.errors import InputError
 from app.grammar.actions import rulesets
@@ -29,6 +28,7 @@ from app.grammar.expression import transition_schedule
 from app.grammar.expression_spec import ExpressionSpec
 from app.grammar.identity import IdentitySpec
 from app.quantities import plain, whole
+from app.query_string import urlencode
 from app.render.options import TRANSPARENT, RenderOptions
 from app.versions import make_key
 

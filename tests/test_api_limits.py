@@ -46,6 +46,16 @@ def test_a_design_over_the_item_budget_is_refused_before_it_is_built() -> None:
     assert client.post("/v1/forms", content=json.dumps({"versions": 30}), headers=JSON).status_code == 200
 
 
+def test_the_default_item_bound_refuses_a_design_of_18000_items() -> None:
+    client = TestClient(create_app(Settings(secret=TEST_SECRET)))
+    spec = {"versions": 200, "identity": "item", "practice_items": 20, "neutral_items": 4,
+            "intensities": list(range(10, 101, 10)), "repeat_intensity": 100}  # 200 x 90 items
+    r = client.post("/v1/forms?format=json", content=json.dumps(spec), headers=JSON)
+    doc = r.json()
+    assert r.status_code == 422 and doc["type"].endswith("design-too-large") and doc["value"] == "18000"
+    assert "FACESTIM_MAX_FORM_ITEMS" in doc["detail"] and "at most 4000" in doc["detail"]
+
+
 def test_an_analysis_over_the_cell_budget_is_refused() -> None:
     client = TestClient(create_app(Settings(secret=TEST_SECRET, max_analysis_cells=1000)))
     answers = "respondent,item_id,answer\n" + "".join(f"r{i},v01-p01,fear\n" for i in range(400))

@@ -109,7 +109,7 @@ class ExportStream:
 class Service:
     def __init__(self, cache_bytes: int, tokens: Tokens, max_zip_images: int = 5000, *,
                  max_export_pixels: int = 2**30, exports_per_worker: int = 1, render_workers: int = 2,
-                 max_form_items: int = 20_000, max_analysis_cells: int = 5_000_000,
+                 max_form_items: int = 4_000, max_analysis_cells: int = 5_000_000,
                  max_answer_rows: int = 40_000) -> None:
         self.max_form_items, self.max_analysis_cells = max_form_items, max_analysis_cells
         self.max_answer_rows = max_answer_rows
@@ -187,8 +187,9 @@ class Service:
         if spec.item_count > self.max_form_items:
             raise Problem(422, "design-too-large", "Form design too large",
                           (Issue("spec", f"the design has {spec.item_count} items over its versions; at most "
-                                 f"{self.max_form_items} (FACESTIM_MAX_FORM_ITEMS)",
-                                 allowed="fewer versions, intensities or neutral and practice items"),))
+                                 f"{self.max_form_items} (FACESTIM_MAX_FORM_ITEMS)", value=str(spec.item_count),
+                                 allowed=f"at most {self.max_form_items} items (versions x items per version): "
+                                 "fewer versions, intensities or neutral and practice items"),))
         form_set = build_form_set(spec, self.face_key)
         self.cache.put(Held(form_set, set_key, FORM_ITEM_BYTES * sum(len(v.items) for v in form_set.versions)))
         return form_set

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
-from urllib.parse import urlencode
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict
@@ -25,6 +24,7 @@ from app.forms.casting import Slot, population_for, seed_for
 from app.forms.shuffle import ConstraintError, constrained_order
 from app.forms.spec import FormSpec, canonical_json, spec_key
 from app.forms.vocabulary import ANSWER_CHOICES, NEUTRAL
+from app.query_string import urlencode
 
 __all__ = [
     "PARAM_ORDER",
