@@ -119,6 +119,21 @@ def test_bad_get_requests_are_problems(client: TestClient, query: str, status: i
     assert doc["parameter"] == parameter and doc["allowed"] and doc["status"] == status
 
 
+OVER_FORMAT_BOUND = [
+    ("from=anger&to=happiness&fps=4&duration=8&size=1024&format=sheet", "MAX_SHEET_PIXELS"),
+    ("from=anger&to=happiness&fps=4&duration=8&size=1024&format=atlas", "MAX_SHEET_PIXELS"),
+    ("emotion=anger&fps=60&duration=8.5&size=250&format=webp", "MAX_WEBP_PIXELS"),
+]
+
+
+@pytest.mark.parametrize(("query", "limit"), OVER_FORMAT_BOUND)
+def test_sheets_and_webp_have_their_own_pixel_bound(client: TestClient, query: str, limit: str) -> None:
+    r = client.get(f"{A}?{query}")
+    doc = r.json()
+    assert r.status_code == 422 and doc["type"].endswith("animation-too-large") and doc["parameter"] == "size"
+    assert limit in doc["detail"] and "16,777,216" in doc["allowed"]
+
+
 BAD_POST = [
     ("", b"time,au,intensity\n0,12,0.5\n1,12,0.5\n0.5,12,0\n", "text/csv", 422, "does not increase"),
     ("", b"time,au,intensity\n0,12,nan\n1,12,0\n", "text/csv", 422, "finite"),
@@ -189,3 +204,31 @@ def test_every_bad_parameter_is_reported_at_once_and_before_the_limits(client: T
     assert client.post(f"{A}?fps=0", content=body, headers={"Content-Type": "text/csv"}).json()["parameter"] == "fps"  # before the body
     problem = client.post(A, content=body, headers={"Content-Type": "text/csv"}).json()
     assert problem["status"] == 422 and problem["type"].endswith("/invalid-series") and problem["parameter"] == "body"
+
+
+def test_reading_a_series_waits_for_a_render_slot(monkeypatch) -> None:
+    import threading
+
+    import anyio
+    running, most = [0], [0]
+    lock = threading.Lock()
+
+    def parse(raw: bytes, body: bytes, json_body: bool | None) -> bytes:
+        with lock:
+            running[0] += 1
+            most[0] = max(most[0], running[0])
+        threading.Event().wait(0.02)  # long enough for the others to start, were they let in
+        with lock:
+            running[0] -= 1
+        return body
+
+    monkeypatch.setattr(animation_routes, "parse_series_animation", parse)
+    animator = animation_routes.Animator(slots=1)
+
+    async def four() -> None:
+        async with anyio.create_task_group() as group:
+            for k in range(4):
+                group.start_soon(animator.parse, b"", bytes([k]), False)
+
+    anyio.run(four)
+    assert most[0] == 1
