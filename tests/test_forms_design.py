@@ -10,6 +10,8 @@ from itertools import pairwise
 from urllib.parse import parse_qsl, urlsplit
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from pydantic import ValidationError
 
 from app.forms.design import ConstraintError, FormSet, FormSpec, build_form_set
@@ -94,6 +96,53 @@ def test_practice_items_come_first_at_full_intensity() -> None:
     assert len(items) == 34 and not any(i.practice for i in items[3:])
 
 
+def _scored_and_practice_keys(form_set: FormSet) -> tuple[set[str], set[str]]:
+    scored = {i.key for i in form_set.items() if not i.practice}
+    return scored, {i.key for i in form_set.items() if i.practice}
+
+
+@pytest.mark.parametrize("spec", [
+    {"identity": "version", "practice_items": 1},
+    {"practice_items": 1},
+    {"practice_items": 2, "practice_emotions": ["neutral", "happiness"], "repeat_intensity": 100},
+    {"identity": "item", "practice_items": 3, "practice_emotions": ["anger"]},
+    {"identity": "stratified", "populations": ["naw-18-25-female", "naw-18-25-male"], "practice_items": 4,
+     "practice_emotions": ["neutral", "fear"]},
+])
+def test_no_practice_face_is_a_scored_face(spec: dict) -> None:
+    form_set = build(**spec)
+    scored, practice = _scored_and_practice_keys(form_set)
+    assert practice and scored.isdisjoint(practice)
+    scored_urls = {i.url for i in form_set.items() if not i.practice}
+    assert not any(i.url in scored_urls for i in form_set.items() if i.practice)
+
+
+_RANDOM_SPECS = st.fixed_dictionaries({
+    "identity": st.sampled_from(["set", "version", "item", "stratified"]),
+    "practice_items": st.integers(1, 6),
+    "practice_emotions": st.lists(st.sampled_from(["neutral", *EMOTIONS]), min_size=1, max_size=4),
+    "emotions": st.lists(st.sampled_from(EMOTIONS), min_size=2, max_size=6, unique=True),
+    "intensities": st.lists(st.integers(1, 100), min_size=1, max_size=4, unique=True),
+    "neutral_items": st.integers(0, 3),
+    "randomization_seed": st.integers(0, 2**63 - 1),
+    "versions": st.integers(1, 4),
+})
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(_RANDOM_SPECS)
+def test_no_practice_image_key_is_a_scored_image_key_in_any_spec(spec: dict) -> None:
+    spec = {**spec, "repeat_intensity": spec["intensities"][-1]}
+    if spec["identity"] == "stratified":
+        spec["populations"] = ["naw-18-25-female", "naw-18-25-male", "naw-26-40-female"]
+    try:
+        form_set = build(**spec)
+    except ConstraintError:
+        return  # a design that cannot be ordered has no images
+    scored, practice = _scored_and_practice_keys(form_set)
+    assert scored.isdisjoint(practice)
+
+
 def test_same_seed_same_set_other_seed_other_orders() -> None:
     first, again, other = build(randomization_seed=7), build(randomization_seed=7), build(randomization_seed=8)
     assert first.model_dump() == again.model_dump()
@@ -115,6 +164,16 @@ def test_set_key_names_the_design() -> None:
     assert spec_key(FormSpec(emotions=list(reversed(EMOTIONS)), intensities=[100, 75, 50, 25])) == key
     assert spec_key(FormSpec(randomization_seed=1)) != key
     assert spec_key(FormSpec(size=256)) != key
+
+
+def test_a_set_key_of_the_previous_design_algorithm_names_no_current_set() -> None:
+    # Under facestim.forms/2 practice items shared the scored faces' identities: the same spec now
+    # builds other forms, so its old key must not be the key of the new set.
+    spec = FormSpec(practice_items=1)
+    old = hashlib.sha256(json.dumps({"algorithm": "facestim.forms/2",
+                                     "spec": spec.model_dump(mode="json", exclude={"base_url"})},
+                                    sort_keys=True, separators=(",", ":")).encode()).hexdigest()
+    assert build(practice_items=1).key != old
 
 
 def test_items_carry_canonical_params_url_and_key(default_set: FormSet) -> None:

@@ -13,6 +13,10 @@ Policies:
 Seeds are derived from the randomization seed, never drawn from the shuffle's stream, so
 changing an ordering rule does not change which faces are drawn. A repeated item always
 takes its original's identity: the consistency check shows the same image twice.
+
+Practice items follow the same policy with identities of their own, derived under a label
+("practice") that no scored item's label starts with: a practice face is never a scored face
+of the set, so no answer given while learning the task is also one of the data.
 """
 
 from __future__ import annotations
@@ -61,6 +65,8 @@ def population_for(spec: FormSpec, slot: Slot) -> str | None:
 def seed_for(spec: FormSpec, slot: Slot, population: str | None) -> int:
     """The face seed of an item under the spec's identity policy."""
     base = spec.randomization_seed
+    if slot.kind == "practice":
+        return _practice_seed(spec, slot, population)
     if spec.identity == "set":
         return derive_seed(base, "set")
     if spec.identity == "version":
@@ -68,3 +74,16 @@ def seed_for(spec: FormSpec, slot: Slot, population: str | None) -> int:
     if spec.identity == "stratified":
         return derive_seed(base, "population", population)
     return derive_seed(base, "version", slot.version_index + 1, slot.kind, slot.index)
+
+
+def _practice_seed(spec: FormSpec, slot: Slot, population: str | None) -> int:
+    # The scored items' policy, one level apart: one practice person per set, per version,
+    # per practice item or per population.
+    base = spec.randomization_seed
+    if spec.identity == "set":
+        return derive_seed(base, "practice", "set")
+    if spec.identity == "version":
+        return derive_seed(base, "practice", "version", slot.version_index + 1)
+    if spec.identity == "stratified":
+        return derive_seed(base, "practice", "population", population)
+    return derive_seed(base, "practice", "item", slot.version_index + 1, slot.index)

@@ -28,7 +28,9 @@ MAX_POPULATIONS = 16
 SIZE_RANGE = (32, 2048)  # the service renders 32..2048 px (app.render.svg SIZE_MIN, SIZE_MAX)
 # Part of the hashed payload: a change to how orders or seeds are derived from a spec must
 # change the set key, since the same spec would then give different forms.
-ALGORITHM = "facestim.forms/2"  # 2: the first test item also differs from the last practice item
+# 2: the first test item also differs from the last practice item; 3: practice faces have
+# identities of their own (app.forms.casting), never a scored face of the set.
+ALGORITHM = "facestim.forms/3"
 
 _POPULATION_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
 _RULESET_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.:-]{0,63}$")
