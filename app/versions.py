@@ -77,6 +77,15 @@ def model_key() -> str:
     return _version_token()
 
 
+@lru_cache(maxsize=1)
+def model_document() -> dict[str, Any]:
+    """What drew the faces, as GET /version reports it: the package, the model key, the model and
+    the libraries that shape the bytes. A researcher cites it with a stimulus set, and a study
+    keeps it to tell whether the service still draws what its participants were shown."""
+    return {"package": __version__, "model_key": model_key(), "model": model_version(),
+            "libraries": library_versions()}
+
+
 def make_key(kind: str, canonical: dict[str, Any]) -> str:
     """The key (and strong ETag value) of a canonical request of one kind ("face", ...)."""
     # canonical_json({"kind": kind, "params": canonical, "versions": token}), the keys in their

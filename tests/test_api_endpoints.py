@@ -98,6 +98,28 @@ def test_zip_streams_and_opens(client: TestClient) -> None:
         assert archive.read(image["paths"]["svg"]) == client.get(f"/v1/faces.svg?{query}").content
 
 
+MODEL_FIELDS = ("package", "model_key", "model", "libraries")
+
+
+@pytest.mark.parametrize("query", ["?format=zip", "?format=zip&stimuli=readable"])
+def test_the_zip_names_the_model_that_drew_it_as_version_does(client: TestClient, query: str) -> None:
+    archive = zipfile.ZipFile(io.BytesIO(post_forms(client, {"versions": 1}, query).content))
+    version = client.get("/version").json()
+    for member in ("researcher/manifest.json", "researcher/answer_key.json"):
+        drawn_by = json.loads(archive.read(member))["drawn_by"]
+        assert drawn_by == {name: version[name] for name in MODEL_FIELDS}, member
+    assert version["model"]["data_sha256"] and version["model"]["rulesets"] and version["libraries"]["skia-python"]
+
+
+def test_the_answer_key_names_the_model_and_still_opens_the_analysis(client: TestClient) -> None:
+    key = post_forms(client, {"versions": 1}, "?format=answer-key").json()
+    assert key["drawn_by"]["model_key"] == client.get("/version").json()["model_key"]
+    item = key["items"][0]
+    r = client.post("/v1/analysis", json={"answer_key": key, "answers": [
+        {"respondent": "P1", "version": 1, "item_id": item["item_id"], "answer": item["correct_answer"]}]})
+    assert r.status_code == 200, r.text
+
+
 def test_zip_is_reproducible(client: TestClient) -> None:
     a = post_forms(client, {"versions": 1}, "?format=zip").content
     b = post_forms(client, {"versions": 1}, "?format=zip").content

@@ -17,21 +17,19 @@ from typing import Any
 from fastapi import FastAPI, Request
 from starlette.responses import Response
 
-from app import __version__
 from app.api.metrics import CONTENT_TYPE, Metrics
 from app.api.plain_routes import route
 from app.api.problems import Issue, bad_request
 from app.api.responses import JSON, NO_STORE
 from app.manifest import deterministic_json
-from app.versions import library_versions, model_key, model_version
+from app.versions import model_document
 
 SERVING = ("fastapi", "starlette", "uvicorn", "prometheus-client")  # shape the exchange, not the bytes
 
 
 @cache
 def version_document() -> dict[str, Any]:
-    return {"package": __version__, "model_key": model_key(), "model": model_version(),
-            "libraries": library_versions(), "serving": {name: metadata.version(name) for name in SERVING}}
+    return {**model_document(), "serving": {name: metadata.version(name) for name in SERVING}}
 
 
 _STR = {"type": "string"}

@@ -43,6 +43,7 @@ from app.forms.jspsych_page import jspsych_index_html, runtime_files
 from app.forms.tables import answer_key_csv, answer_key_rows, gorilla_csv, psychopy_csv
 from app.forms.vocabulary import choice_index
 from app.forms.zipstream import stream_members
+from app.versions import model_document
 
 __all__ = ["Render", "answer_key", "gorilla_csv", "psychopy_csv", "stream_zip", "to_json", "to_jspsych"]
 
@@ -101,8 +102,10 @@ def to_jspsych(form_set: FormSet, addresses: Addresses, version: int | None = No
 
 
 def answer_key(form_set: FormSet, addresses: Addresses, image_format: str | None = None) -> dict[str, Any]:
-    """The researcher's answer key: the spec (so the analysis can rebuild the set) and every item."""
-    return {"format": ANSWER_KEY_FORMAT, "set_key": form_set.key, "spec": form_set.spec.model_dump(mode="json"),
+    """The researcher's answer key: the spec (so the analysis can rebuild the set), the versions that
+    drew its faces (the set key names the design, not the drawings) and every item."""
+    return {"format": ANSWER_KEY_FORMAT, "set_key": form_set.key, "drawn_by": model_document(),
+            "spec": form_set.spec.model_dump(mode="json"),
             "choices": list(form_set.choices), "items": answer_key_rows(form_set, addresses, image_format)}
 
 
@@ -197,7 +200,9 @@ researcher/   keep this folder away from participants
                            image each participant saw (join answers to it by item_id);
                            POST /v1/analysis accepts answer_key.json in place of the spec
   formset.json             the whole design
-  manifest.json            every file with its size and SHA-256
+  manifest.json            every file with its size and SHA-256, and what drew the images
+                           (drawn_by: the package, model key, rule sets, data SHA-256
+                           and libraries, as GET /version reports them)
 
 Each version's rows are already in its constrained random order: do not shuffle them again.
 """
@@ -211,6 +216,9 @@ def _manifest(form_set: FormSet, formats: Sequence[str], images: dict[str, FormI
     return {
         "format": BUNDLE_FORMAT,
         "set_key": form_set.key,
+        # What drew the images (GET /version less the serving libraries): another model version
+        # draws other images for the same parameters, under the same set key.
+        "drawn_by": model_document(),
         "spec": form_set.spec.model_dump(mode="json"),
         "choices": list(form_set.choices),
         "versions": len(form_set.versions),
