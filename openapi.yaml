@@ -1312,7 +1312,7 @@ paths:
           pattern: "^[A-Za-z0-9_-]{22}$"
       responses:
         "200":
-          description: "One row per answer: respondent, age, sex, version, position, item_id, answer, status, response_ms, answered_at, q_<question>"
+          description: "One row per answer: respondent, age, sex, version, position, item_id, answer, status, response_ms, answered_at, facestim_version, model_key, q_<question>"
           content:
             text/csv:
               schema:
@@ -1476,6 +1476,8 @@ paths:
           $ref: "#/components/responses/Problem401"
         "404":
           $ref: "#/components/responses/Problem404"
+        "409":
+          $ref: "#/components/responses/Problem409"
       security:
       - participantToken: []
   /v1/studies/{study_id}/session/demographics:
@@ -2133,7 +2135,7 @@ components:
           schema:
             $ref: "#/components/schemas/Problem"
     Problem409:
-      description: "Not possible at this step (closed or full study, an item not being shown, an answer changed)"
+      description: "Not possible at this step (closed or full study, an item not being shown, an answer changed, or the service draws the study's faces with another model: model-changed)"
       content:
         application/problem+json:
           schema:
@@ -2881,6 +2883,11 @@ components:
           type: array
           items:
             type: object
+        drawn_by:
+          type:
+          - object
+          - "null"
+          description: "studies only: the model the study's faces are drawn with (GET /version's package, model_key, model and libraries)"
     AnswerKey:
       description: "An answer key as POST /v1/forms?format=answer-key (or the ZIP's researcher/answer_key.json)\nexported it: only its spec is needed, and its set key proves the spec was not edited."
       properties:
@@ -3597,6 +3604,7 @@ components:
       - open
       - created_at
       - set_key
+      - model
       - participant_url
       - settings
       - sessions
@@ -3610,6 +3618,26 @@ components:
           type: integer
         set_key:
           type: string
+        model:
+          type: object
+          required:
+          - study
+          - service
+          - same
+          properties:
+            study:
+              type:
+              - object
+              - "null"
+              description: "what drew the study's faces when it was created (GET /version's package, model_key, model and libraries); null for a study created before studies kept it"
+            service:
+              type: object
+              description: the same of this service now
+            same:
+              type:
+              - boolean
+              - "null"
+              description: "whether the model keys agree; when false, participants are refused (409 model-changed)"
         participant_url:
           type: string
         settings:

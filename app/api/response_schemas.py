@@ -104,3 +104,7 @@ RESPONSE_SCHEMAS: dict[str, Any] = {
                       "by_sex": _array(_OBJ), "by_age": _array(_OBJ), "consistency": _OBJ,
                       "rejected_rows": _array(_OBJ)}),
 }
+# A study's analysis also names what drew its faces (null for a study created before studies kept it).
+RESPONSE_SCHEMAS["Analysis"]["properties"]["drawn_by"] = {
+    "type": ["object", "null"], "description": "studies only: the model the study's faces are drawn with "
+    "(GET /version's package, model_key, model and libraries)"}

@@ -13,6 +13,7 @@ class StudyError(ValueError):
     code = "study-conflict"
     title = "The study cannot do that now"
     parameter: str | None = None
+    value: str | None = None  # the value the problem names, when there is one
 
     def __init__(self, detail: str, *, allowed: str | None = None) -> None:
         super().__init__(detail)
@@ -74,3 +75,19 @@ class SessionExpired(StudyError):
 
 class InvalidAnswer(StudyError):
     status, code, title = 422, "invalid-body", "Invalid request body"
+
+
+class ModelChanged(StudyError):
+    """The service draws other faces than the study was created under: its parameters would show
+    later participants other drawings than earlier ones."""
+
+    code, title = "model-changed", "The service draws this study's faces with another model"
+
+    def __init__(self, study: dict, service: dict) -> None:
+        super().__init__(
+            f"this study was created under facestim {study['package']} (model key {study['model_key']}) and this "
+            f"service runs facestim {service['package']} (model key {service['model_key']}): its faces would be "
+            "other drawings than its participants were shown",
+            allowed=f"a service running facestim {study['package']} with model key {study['model_key']} "
+                    "(GET /version answers both)")
+        self.value = service["model_key"]

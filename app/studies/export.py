@@ -4,7 +4,9 @@ One row per answered item, in arrival order of the participants and position ord
 each: `respondent` (a pseudonym, P0001 for the first to arrive), `age`, `sex`, `version`,
 `position`, `item_id`, `answer`, then what the analysis ignores: `status` (answered,
 dont_know or timeout), `response_ms` (from the face shown to the click, measured in the
-browser), `answered_at` (UTC, ISO 8601), and one `q_<id>` column per other demographic
+browser), `answered_at` (UTC, ISO 8601), `facestim_version` and `model_key` (what drew the
+faces: the study's model, which the service refuses to draw its items without; empty for a
+study created before studies kept it), and one `q_<id>` column per other demographic
 question. "Don't know" and a timed-out item leave `answer` empty, which `/v1/analysis`
 counts as a missing answer. Items not reached have no row (the analysis counts them as absent).
 
@@ -26,7 +28,7 @@ from app.studies.model import DONT_KNOW, TIMEOUT, StudySettings
 from app.studies.store import Answer, Session
 
 BASE_COLUMNS = ("respondent", "age", "sex", "version", "position", "item_id", "answer", "status",
-                "response_ms", "answered_at")
+                "response_ms", "answered_at", "facestim_version", "model_key")
 _FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
 
 
@@ -61,13 +63,18 @@ def answer_rows(settings: StudySettings, given: Iterable[tuple[Session, list[Ans
                    "response_ms": a.response_ms, "answered_at": _iso(a.answered_at)}
 
 
-def csv_chunks(settings: StudySettings, given: Iterable[tuple[Session, list[Answer]]]) -> Iterator[bytes]:
-    """The export as CSV, streamed a few hundred rows at a time (UTF-8, CRLF line ends)."""
+def csv_chunks(settings: StudySettings, drawn_by: dict[str, Any] | None,
+               given: Iterable[tuple[Session, list[Answer]]]) -> Iterator[bytes]:
+    """The export as CSV, streamed a few hundred rows at a time (UTF-8, CRLF line ends);
+    `drawn_by` is the study's model document (None: not recorded)."""
     names = columns(settings)
+    model = {"facestim_version": None if drawn_by is None else drawn_by["package"],
+             "model_key": None if drawn_by is None else drawn_by["model_key"]}
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\r\n")
     writer.writerow(names)
     for n, row in enumerate(answer_rows(settings, given), start=1):
+        row |= model
         writer.writerow([safe_cell(row.get(c)) for c in names])
         if n % 500 == 0:
             yield out.getvalue().encode("utf-8")

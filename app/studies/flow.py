@@ -16,7 +16,7 @@ from collections.abc import Callable
 from typing import Any
 
 from app.forms import ConstraintError, FormItem, FormSet, FormSpec, build_form_set, spec_key
-from app.studies.errors import InvalidAnswer, SessionExpired, WrongStage
+from app.studies.errors import InvalidAnswer, ModelChanged, SessionExpired, WrongStage
 from app.studies.model import DONT_KNOW, TIMEOUT, ItemAnswer, StudySettings
 from app.studies.store import Answer, Session
 
@@ -55,6 +55,18 @@ class Forms:
 
     def stimulus_url(self, item: FormItem) -> str:
         return self._stimulus_url(dict(item.params))
+
+
+def same_model(drawn_by: dict[str, Any] | None, service: dict[str, Any]) -> None:
+    """Refuses, when the study's faces would be drawn by another model than it was created under.
+
+    Faces are drawn from their parameters on every request, so after an upgrade the same item
+    would show later participants another drawing. The model key covers the model and the
+    libraries that shape the bytes (`app.versions`). A study created before studies kept their
+    model (None) has nothing to compare with.
+    """
+    if drawn_by is not None and drawn_by["model_key"] != service["model_key"]:
+        raise ModelChanged(drawn_by, service)
 
 
 def asks_demographics(settings: StudySettings) -> bool:

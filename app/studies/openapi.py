@@ -20,7 +20,8 @@ STUDY_ID = {"name": "study_id", "in": "path", "required": True, "description": "
 ADMIN = [{"adminToken": []}]
 PARTICIPANT = [{"participantToken": []}]
 NEW_PROBLEMS = {401: "A valid token is needed (Authorization: Bearer <token>)",
-                409: "Not possible at this step (closed or full study, an item not being shown, an answer changed)",
+                409: "Not possible at this step (closed or full study, an item not being shown, an answer changed, "
+                     "or the service draws the study's faces with another model: model-changed)",
                 415: "The body must be application/json", 429: "Too many new sessions for this study (or new studies); see Retry-After"}
 _STR, _INT, _BOOL = {"type": "string"}, {"type": "integer"}, {"type": "boolean"}
 _NULL_STR, _NULL_INT = {"type": ["string", "null"]}, {"type": ["integer", "null"]}
@@ -103,7 +104,8 @@ def paths() -> dict[str, Any]:
         "/v1/studies/{study_id}/answers.csv": {"get": _op(
             "study_answers", "Every answer, as the CSV POST /v1/analysis reads",
             {"200": {"description": "One row per answer: respondent, age, sex, version, position, item_id, answer, "
-                                    "status, response_ms, answered_at, q_<question>",
+                                    "status, response_ms, answered_at, facestim_version, model_key, "
+                                    "q_<question>",
                      "content": {"text/csv": {"schema": {"type": "string"}}}}, **_problems(400, 401, 404)},
             security=ADMIN)},
         "/v1/studies/{study_id}/analysis": {"get": _op(
@@ -120,7 +122,7 @@ def paths() -> dict[str, Any]:
                         "sessions_per_minute and max_participants.", body="Consent")},
         "/v1/studies/{study_id}/session": {"get": _op(
             "session_state", "The participant's next step (resumes a session)",
-            {"200": state, **_problems(400, 401, 404)}, security=PARTICIPANT)},
+            {"200": state, **_problems(400, 401, 404, 409)}, security=PARTICIPANT)},
         "/v1/studies/{study_id}/session/demographics": {"post": _op(
             "give_demographics", "Answer the demographic questions (once; the same answers again are accepted)",
             {"200": state, **_problems(400, 401, 404, 409, 413, 415, 422)}, security=PARTICIPANT,
@@ -175,6 +177,13 @@ def _response_schemas() -> dict[str, Any]:
         "CreatedStudy": _obj({"id": _STR, "admin_token": _STR, "participant_url": _STR, "admin_url": _STR,
                               "study": _ref("PublicStudy")}),
         "StudySummary": _obj({"id": _STR, "open": _BOOL, "created_at": _INT, "set_key": _STR,
+                              "model": _obj({
+                                  "study": {"type": ["object", "null"], "description": "what drew the study's faces "
+                                            "when it was created (GET /version's package, model_key, model and "
+                                            "libraries); null for a study created before studies kept it"},
+                                  "service": {"type": "object", "description": "the same of this service now"},
+                                  "same": {"type": ["boolean", "null"], "description": "whether the model keys "
+                                           "agree; when false, participants are refused (409 model-changed)"}}),
                               "participant_url": _STR, "settings": {"type": "object"}, "sessions": counts,
                               "by_version": {"type": "array", "items": _obj({"version": _INT, "started": _INT,
                                                                              "completed": _INT})}}),

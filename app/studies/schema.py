@@ -43,6 +43,9 @@ studies = Table(
     Column("is_open", Boolean, nullable=False),
     Column("sessions_started", Integer, nullable=False),  # arrival counter: the next number - 1
     Column("created_at", BigInteger, nullable=False),
+    # app.versions.model_document as JSON when the study was created; null for studies created
+    # before the model was kept (revision 0002).
+    Column("drawn_by", Text, nullable=True),
 )
 
 sessions = Table(

@@ -55,6 +55,15 @@ class Study:
     is_open: bool
     sessions_started: int
     created_at: int
+    drawn_by: dict[str, Any] | None  # the model document it was created under; None: not recorded
+
+
+@dataclass(frozen=True)
+class Fixed:
+    """What never changes once a study is created: participants' requests read it from a cache."""
+
+    settings: StudySettings
+    drawn_by: dict[str, Any] | None
 
 
 @dataclass(frozen=True)
@@ -95,8 +104,9 @@ MakeAnswer = Callable[[Session], tuple[Answer, int]]
 
 
 def _study(row: Any) -> Study:
+    drawn_by = None if row.drawn_by is None else json.loads(row.drawn_by)
     return Study(row.id, StudySettings.model_validate_json(row.settings), row.spec_key, row.assignment_seed,
-                 bool(row.is_open), row.sessions_started, row.created_at)
+                 bool(row.is_open), row.sessions_started, row.created_at, drawn_by)
 
 
 def _session(row: Any) -> Session:
@@ -119,8 +129,8 @@ def _answer(row: Any) -> Answer:
 class Store:
     def __init__(self, engine: Engine) -> None:
         self.engine = engine
-        # A study's settings never change once created: participants' requests read them from here.
-        self._settings: dict[str, StudySettings] = {}
+        # A study's settings and model never change once created: participants' requests read them here.
+        self._fixed: dict[str, Fixed] = {}
         self._settings_lock = threading.Lock()
 
     @contextlib.contextmanager
@@ -132,12 +142,15 @@ class Store:
 
     # -- studies -----------------------------------------------------------------------------
 
-    def create_study(self, settings: StudySettings, spec_key: str, now: int) -> tuple[Study, str]:
-        """A new study and its admin token (shown once, stored hashed)."""
+    def create_study(self, settings: StudySettings, spec_key: str, now: int, *,
+                     drawn_by: dict[str, Any]) -> tuple[Study, str]:
+        """A new study and its admin token (shown once, stored hashed); `drawn_by` is the model
+        document of the service creating it."""
         study_id, token = new_study_id(), new_token()
         values = {"id": study_id, "admin_token_hash": token_hash(token), "settings": settings.model_dump_json(),
                   "spec_key": spec_key, "assignment_seed": secrets.randbelow(SEED_MAX),
-                  "is_open": settings.open, "sessions_started": 0, "created_at": now}
+                  "is_open": settings.open, "sessions_started": 0, "created_at": now,
+                  "drawn_by": json.dumps(drawn_by, sort_keys=True)}
         with self._write() as connection:
             recent = connection.execute(select(func.count()).select_from(studies)
                                         .where(studies.c.created_at > now - RATE_WINDOW_MS)).scalar_one()
@@ -160,17 +173,21 @@ class Store:
     def study(self, study_id: str) -> Study:
         return _study(self._row(study_id))
 
-    def settings(self, study_id: str) -> StudySettings:
-        """A study's settings, read from the database once per process (a bounded cache)."""
+    def fixed(self, study_id: str) -> Fixed:
+        """A study's settings and model, read from the database once per process (a bounded cache)."""
         with self._settings_lock:
-            found = self._settings.get(study_id)
+            found = self._fixed.get(study_id)
         if found is None:
-            found = self.study(study_id).settings
+            study = self.study(study_id)
+            found = Fixed(study.settings, study.drawn_by)
             with self._settings_lock:
-                while len(self._settings) >= SETTINGS_CACHE:
-                    self._settings.pop(next(iter(self._settings)))
-                self._settings[study_id] = found
+                while len(self._fixed) >= SETTINGS_CACHE:
+                    self._fixed.pop(next(iter(self._fixed)))
+                self._fixed[study_id] = found
         return found
+
+    def settings(self, study_id: str) -> StudySettings:
+        return self.fixed(study_id).settings
 
     def admin_study(self, study_id: str, token: str | None) -> Study:
         """The study, if `token` is its admin token."""
@@ -189,7 +206,7 @@ class Store:
         with self._write() as connection:
             connection.execute(delete(studies).where(studies.c.id == study_id))
         with self._settings_lock:
-            self._settings.pop(study_id, None)
+            self._fixed.pop(study_id, None)
 
     # -- sessions ----------------------------------------------------------------------------
 

@@ -22,6 +22,7 @@ from pydantic import BaseModel
 from starlette.responses import Response, StreamingResponse
 
 from app.api.json_body import read_model
+from app import versions
 from app.api.problems import Issue, Problem, bad_request
 from app.config import Settings
 from app.forms import ANSWER_CHOICES, confusion_heatmap, group_chart, recognition_chart
@@ -32,7 +33,7 @@ from app.studies.flow import Forms
 from app.studies.model import Consent, DemographicAnswers, ItemAnswer, OpenState, StudySettings
 from app.studies.pages import page_routes
 from app.studies.security import bearer
-from app.studies.store import Answer, Session, Store, Study
+from app.studies.store import Answer, Fixed, Session, Store, Study
 
 JSON = "application/json"
 GET = ["GET", "HEAD"]
@@ -80,7 +81,7 @@ def _problem(exc: StudyError) -> Problem:
         headers["WWW-Authenticate"] = "Bearer"
     if exc.status == 429:
         headers["Retry-After"] = str(getattr(exc, "retry_after", 10))
-    return Problem(exc.status, exc.code, exc.title, (Issue(exc.parameter, str(exc), None, exc.allowed, exc.code),),
+    return Problem(exc.status, exc.code, exc.title, (Issue(exc.parameter, str(exc), exc.value, exc.allowed, exc.code),),
                    headers=headers)
 
 
@@ -155,15 +156,22 @@ def studies_router(config: Settings, stimulus_url: Callable[[dict], str],
     router = APIRouter(lifespan=lifespan)
     store = backend.store
 
-    def state(settings: StudySettings, session: Session) -> dict[str, Any]:
-        return flow.participant_state(forms, settings, session, now_ms())
+    def drawing(fixed: Fixed) -> None:
+        # Read at each request, not at start: the study is checked against what draws its faces now.
+        flow.same_model(fixed.drawn_by, versions.model_document())
+
+    def state(fixed: Fixed, session: Session) -> dict[str, Any]:
+        now = now_ms()
+        if flow.stage(fixed.settings, session, now) == "items":
+            drawing(fixed)
+        return flow.participant_state(forms, fixed.settings, session, now)
 
     def admin(request: Request, study_id: str) -> Study:
         return store().admin_study(study_id, bearer(request.headers.get("authorization")))
 
-    def participant(request: Request, study_id: str) -> tuple[StudySettings, Session]:
-        settings = store().settings(study_id)  # an unknown study is a 404 before any token is looked at
-        return settings, store().session(study_id, bearer(request.headers.get("authorization")))
+    def participant(request: Request, study_id: str) -> tuple[Fixed, Session]:
+        fixed = store().fixed(study_id)  # an unknown study is a 404 before any token is looked at
+        return fixed, store().session(study_id, bearer(request.headers.get("authorization")))
 
     @router.post("/v1/studies", include_in_schema=False)
     async def create(request: Request) -> Response:
@@ -172,7 +180,7 @@ def studies_router(config: Settings, stimulus_url: Callable[[dict], str],
 
         def run() -> dict[str, Any]:
             form_set = forms.form_set(settings.spec)  # an unsatisfiable design is refused before storing
-            study, token = store().create_study(settings, form_set.key, now_ms())
+            study, token = store().create_study(settings, form_set.key, now_ms(), drawn_by=versions.model_document())
             return {"id": study.id, "admin_token": token, "participant_url": f"/studies/{study.id}",
                     "admin_url": f"/studies/{study.id}/admin#{token}",
                     "study": public_study(study, len(form_set.versions[0].items))}
@@ -207,13 +215,16 @@ def studies_router(config: Settings, stimulus_url: Callable[[dict], str],
 
     def summary_of(study: Study) -> dict[str, Any]:
         summary = store().summary(study.id)
-        versions = study.settings.spec.versions
+        count = study.settings.spec.versions
+        service = versions.model_document()
+        same = None if study.drawn_by is None else study.drawn_by["model_key"] == service["model_key"]
         return {"id": study.id, "open": study.is_open, "created_at": study.created_at, "set_key": study.spec_key,
+                "model": {"study": study.drawn_by, "service": service, "same": same},
                 "participant_url": f"/studies/{study.id}", "settings": study.settings.model_dump(mode="json"),
                 "sessions": {"started": summary.started, "completed": summary.completed,
                              "in_progress": summary.started - summary.completed, "answers": summary.answers},
                 "by_version": [{"version": v, "started": summary.by_version.get(v, (0, 0))[0],
-                                "completed": summary.by_version.get(v, (0, 0))[1]} for v in range(1, versions + 1)]}
+                                "completed": summary.by_version.get(v, (0, 0))[1]} for v in range(1, count + 1)]}
 
     @router.api_route("/v1/studies/{study_id}/summary", methods=GET, include_in_schema=False)
     async def summary(request: Request, study_id: str) -> Response:
@@ -226,7 +237,7 @@ def studies_router(config: Settings, stimulus_url: Callable[[dict], str],
         study = await _call(admin, request, study_id)
         # A plain iterator: Starlette pulls each chunk in a worker thread, so the database is read
         # in batches as the download goes, never in the event loop.
-        chunks = export.csv_chunks(study.settings, store().export(study.id))
+        chunks = export.csv_chunks(study.settings, study.drawn_by, store().export(study.id))
         return StreamingResponse(chunks, media_type="text/csv; charset=utf-8", headers={
             **NO_STORE, "Content-Disposition": f'attachment; filename="study-{study.id}-answers.csv"'})
 
@@ -243,7 +254,8 @@ def studies_router(config: Settings, stimulus_url: Callable[[dict], str],
                 return result.to_csv()[f"{query.get('table', 'recognition')}.csv"].encode("utf-8"), "text/csv; charset=utf-8"
             if fmt == "svg":
                 return CHARTS[query.get("chart", "recognition")](result).encode("utf-8"), "image/svg+xml"
-            return json.dumps(result.to_dict(), ensure_ascii=False).encode("utf-8"), JSON
+            doc = {**result.to_dict(), "drawn_by": study.drawn_by}
+            return json.dumps(doc, ensure_ascii=False).encode("utf-8"), JSON
 
         content, media_type = await _call(run)
         return Response(content, media_type=media_type, headers=NO_STORE)
@@ -255,9 +267,11 @@ def studies_router(config: Settings, stimulus_url: Callable[[dict], str],
 
         def run() -> dict[str, Any]:
             study = store().study(study_id)
+            fixed = Fixed(study.settings, study.drawn_by)
+            drawing(fixed)  # before a participant is counted or asked anything
             none_asked = None if flow.asks_demographics(study.settings) else {}
             session, token = store().start_session(study, now_ms(), none_asked)
-            return {"token": token, "state": state(study.settings, session)}
+            return {"token": token, "state": state(fixed, session)}
 
         return _json(await _call(run), 201)
 
@@ -272,12 +286,13 @@ def studies_router(config: Settings, stimulus_url: Callable[[dict], str],
         body = await _body(request, DemographicAnswers)
 
         def run() -> dict[str, Any]:
-            settings, session = participant(request, study_id)
+            fixed, session = participant(request, study_id)
+            drawing(fixed)  # the faces come next: refuse before storing anything
             try:
-                values = body.checked(settings.demographics)
+                values = body.checked(fixed.settings.demographics)
             except ValueError as exc:
                 raise InvalidAnswer(str(exc), allowed="the questions the study asks") from None
-            return state(settings, store().set_demographics(session, values))
+            return state(fixed, store().set_demographics(session, values))
 
         return _json(await _call(run))
 
@@ -287,14 +302,16 @@ def studies_router(config: Settings, stimulus_url: Callable[[dict], str],
         body = await _body(request, ItemAnswer)
 
         def run() -> dict[str, Any]:
-            settings = store().settings(study_id)
+            fixed = store().fixed(study_id)
+            settings = fixed.settings
 
             def make(session: Session) -> tuple[Answer, int]:
+                drawing(fixed)  # an answer to another drawing than the study's is not one of its data
                 items = forms.items(settings, session)
                 return flow.checked_answer(settings, session, body, items, now_ms()), len(items)
 
             token = bearer(request.headers.get("authorization"))
-            return state(settings, store().add_answer(study_id, token, make))
+            return state(fixed, store().add_answer(study_id, token, make))
 
         return _json(await _call(run))
 

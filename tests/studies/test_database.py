@@ -9,7 +9,7 @@ import pytest
 from alembic import command
 from alembic.autogenerate import compare_metadata
 from alembic.runtime.migration import MigrationContext
-from sqlalchemy import inspect
+from sqlalchemy import inspect, text
 
 from app.config import ConfigError, load_settings
 from app.studies.database import (
@@ -21,7 +21,10 @@ from app.studies.database import (
     head_revision,
     migrate,
 )
+from app.studies.model import StudySettings
 from app.studies.schema import metadata
+from app.studies.store import Store
+from app.versions import model_document
 from tests.studies.postgres import free_port
 
 
@@ -44,6 +47,31 @@ def test_migrations_go_down_and_up_again(database_url: str) -> None:
         command.downgrade(alembic_config(connection), "base")
         connection.commit()
         assert set(inspect(connection).get_table_names()) <= {"alembic_version"}
+    assert migrate(engine) == head_revision()
+    engine.dispose()
+
+
+def test_a_study_made_before_studies_kept_their_model_survives_the_upgrade(database_url: str) -> None:
+    engine = connect(database_url_of(database_url))
+    with engine.connect() as connection:
+        command.upgrade(alembic_config(connection), "0001")
+        connection.commit()
+        connection.execute(text(
+            "INSERT INTO studies (id, admin_token_hash, settings, spec_key, assignment_seed, is_open, "
+            "sessions_started, created_at) VALUES (:id, :h, :settings, :key, 1, :open, 0, 0)"),
+            {"id": "A" * 22, "h": "0" * 64, "settings": StudySettings(title="t").model_dump_json(),
+             "key": "k" * 64, "open": True})
+        connection.commit()
+    assert migrate(engine) == head_revision() == "0002"
+    store = Store(engine)
+    assert store.study("A" * 22).drawn_by is None and store.fixed("A" * 22).drawn_by is None
+    made, _ = store.create_study(StudySettings(title="u"), "k" * 64, 1, drawn_by=model_document())
+    assert store.study(made.id).drawn_by == model_document()
+    with engine.connect() as connection:
+        command.downgrade(alembic_config(connection), "0001")
+        connection.commit()
+        assert "drawn_by" not in {c["name"] for c in inspect(connection).get_columns("studies")}
+        assert connection.execute(text("SELECT count(*) FROM studies")).scalar_one() == 2
     assert migrate(engine) == head_revision()
     engine.dispose()
 

@@ -11,6 +11,7 @@ from app.studies.database import connect, database_url, migrate
 from app.studies.errors import StudyError, TooManySessions
 from app.studies.model import StudySettings
 from app.studies.store import Answer, Session, Store
+from app.versions import model_document
 
 ITEMS = 12
 
@@ -53,7 +54,7 @@ def _in_threads(work: list) -> list:
 
 
 def _study(store: Store, **settings) -> tuple:
-    study, _ = store.create_study(StudySettings(title="t", **settings), "key", 0)
+    study, _ = store.create_study(StudySettings(title="t", **settings), "key", 0, drawn_by=model_document())
     return study
 
 

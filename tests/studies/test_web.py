@@ -10,9 +10,13 @@ import random
 import pytest
 from sqlalchemy import create_engine, text
 
+from app import versions
 from app.forms import ANSWER_CHOICES, EMOTIONS
 from app.studies.database import database_url as sqlalchemy_url
 from tests.studies.flows import SMALL_SPEC, answer, bearer, create, demographics, export_rows, start, state
+
+
+MODEL_FIELDS = ("package", "model_key", "model", "libraries")
 
 
 def run_participant(client, study, rng: random.Random, age: int, sex: str) -> list[tuple[int, str, int]]:
@@ -52,7 +56,10 @@ def test_export_is_what_was_clicked_and_reads_as_the_analysis_input(client) -> N
     offline = client.post("/v1/analysis", json={"spec": SMALL_SPEC, "answers": csv_text})
     live = client.get(f"/v1/studies/{study['id']}/analysis", headers=admin)
     assert offline.status_code == live.status_code == 200
-    assert offline.json() == live.json()
+    version = client.get("/version").json()
+    assert live.json()["drawn_by"] == {name: version[name] for name in MODEL_FIELDS}
+    assert offline.json() == {k: v for k, v in live.json().items() if k != "drawn_by"}
+    assert {(r["facestim_version"], r["model_key"]) for r in rows} == {(version["package"], version["model_key"])}
     assert live.json()["counts"]["respondents"] == 4 and live.json()["counts"]["rejected_rows"] == 0
     assert live.json()["sexes"] == list(sexes)
 
@@ -326,3 +333,64 @@ def test_get_routes_answer_head(client) -> None:
     for path in (f"/v1/studies/{study['id']}", f"/studies/{study['id']}", "/studies/new"):
         get, head = client.get(path), client.head(path)
         assert head.status_code == get.status_code == 200 and head.content == b""
+
+
+def _upgraded(monkeypatch: pytest.MonkeyPatch) -> dict:
+    """The service as if upgraded in place: another package version and model key."""
+    before = versions.model_document()
+    after = {**before, "package": "99.0.0", "model_key": "f" * 64}
+    monkeypatch.setattr(versions, "model_document", lambda: after)
+    return before
+
+
+def test_a_study_keeps_the_model_it_was_created_under(client) -> None:
+    study = create(client, spec=SMALL_SPEC)
+    version = client.get("/version").json()
+    summary = client.get(f"/v1/studies/{study['id']}/summary", headers=bearer(study["admin_token"])).json()
+    assert summary["model"]["study"] == {name: version[name] for name in MODEL_FIELDS}
+    assert summary["model"]["service"] == summary["model"]["study"] and summary["model"]["same"] is True
+
+
+def _refused(r, before: dict) -> None:
+    assert r.status_code == 409 and r.headers["content-type"].startswith("application/problem+json"), r.text
+    problem = r.json()
+    assert problem["type"].endswith("/model-changed")
+    assert before["package"] in problem["detail"] and before["model_key"] in problem["detail"]
+    assert "99.0.0" in problem["detail"] and "f" * 64 in problem["detail"] and problem["value"] == "f" * 64
+    assert before["model_key"] in problem["allowed"]
+
+
+@pytest.mark.parametrize("step", ["start", "demographics", "state", "answer"])
+def test_a_study_refuses_its_items_when_the_model_changed(client, monkeypatch, step: str) -> None:
+    study = create(client, spec=SMALL_SPEC)
+    sid = study["id"]
+    token, current = start(client, sid)
+    if step in ("state", "answer"):
+        current = demographics(client, sid, token, age=30, sex="female")
+        assert answer(client, sid, token, 1, "happiness").status_code == 200
+    before = _upgraded(monkeypatch)
+    if step == "start":
+        r = client.post(f"/v1/studies/{sid}/sessions", json={"consent": True})
+    elif step == "demographics":
+        r = client.post(f"/v1/studies/{sid}/session/demographics", json={"age": 30, "sex": "female"},
+                        headers=bearer(token))
+    elif step == "state":
+        r = client.get(f"/v1/studies/{sid}/session", headers=bearer(token))
+    else:
+        r = answer(client, sid, token, 2, "fear")
+    _refused(r, before)
+    admin = bearer(study["admin_token"])
+    summary = client.get(f"/v1/studies/{sid}/summary", headers=admin).json()
+    assert summary["model"]["same"] is False and summary["model"]["service"]["package"] == "99.0.0"
+    assert summary["sessions"]["started"] == 1 and summary["sessions"]["answers"] == (1 if step in ("state", "answer") else 0)
+    assert [r["model_key"] for r in export_rows(client, study)] == [before["model_key"]] * summary["sessions"]["answers"]
+
+
+def test_a_finished_participant_is_still_told_they_are_done(client, monkeypatch) -> None:
+    study = create(client, spec=SMALL_SPEC, demographics={"age": False, "sex": False})
+    sid = study["id"]
+    token, current = start(client, sid)
+    while current["stage"] == "items":
+        current = answer(client, sid, token, current["item"]["position"], "fear").json()
+    _upgraded(monkeypatch)
+    assert state(client, sid, token)["stage"] == "done"

@@ -85,6 +85,18 @@
     container.replaceChildren(...figures);
   }
 
+  // What draws the study's faces: a study answers its participants only while the service runs
+  // the model it was created under (GET /version names it).
+  function model(m) {
+    const named = (d) => "facestim " + d.package + " (model key " + d.model_key + ")";
+    if (!m.study) return el("p", { class: "muted", id: "model" }, "Faces drawn by " + named(m.service) +
+      "; this study was created before studies kept their model.");
+    if (m.same) return el("p", { class: "muted", id: "model" }, "Faces drawn by " + named(m.study) + ".");
+    return el("p", { class: "error", id: "model", role: "alert" }, "This study was created under " + named(m.study) +
+      ", and this service runs " + named(m.service) + ": participants are told the study is paused until " +
+      "the study's version runs again.");
+  }
+
   async function toggle(summary) {
     await api("PATCH", base, { open: !summary.open }, token);
     refresh();
@@ -135,7 +147,8 @@
           el("button", { onclick: () => toggle(summary), id: "toggle" }, summary.open ? "Close the study" : "Open the study"),
           el("label", { class: "check" }, el("input", { type: "checkbox", id: "live", checked: timer !== null,
             onchange: (e) => setLive(e.target.checked) }), "Update every 15 s"),
-          el("span", { id: "updated", class: "muted" }, "Updated " + new Date().toLocaleTimeString()))),
+          el("span", { id: "updated", class: "muted" }, "Updated " + new Date().toLocaleTimeString())),
+        model(summary.model)),
       el("section", {}, el("h2", {}, "Responses"),
         el("div", { class: "stats" },
           [["started", s.started], ["completed", s.completed], ["in progress", s.in_progress], ["answers", s.answers]]

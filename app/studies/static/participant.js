@@ -43,6 +43,18 @@
     if (node) node.textContent = text;
   }
 
+  // The service now draws this study's faces with another model than the study was made with:
+  // only the researcher can put that right (by running the study's version), so say so plainly.
+  function modelChanged(err) {
+    return err && err.status === 409 && err.problem && /\/model-changed$/.test(err.problem.type || "");
+  }
+
+  function paused() {
+    message("This study is paused",
+      "It cannot show its faces right now. Anything you have answered is saved. " +
+      "Please try again later, or let the researcher know.");
+  }
+
   function paragraphs(text) {
     return text.split(/\n\s*\n/).map((p) => el("p", { class: "prewrap" }, p));
   }
@@ -67,6 +79,7 @@
     } catch (err) {
       document.getElementById("agree").disabled = false;
       if (err.status === 429) setStatus("Many people are starting right now. Please try again in a minute.");
+      else if (modelChanged(err)) paused();
       else if (err.status === 409) message("This study is not taking participants", problemText(err));
       else setStatus(problemText(err));
     }
@@ -113,6 +126,7 @@
         render(await send("POST", base + "/session/demographics", body));
       } catch (err) {
         form.querySelector("button").disabled = false;
+        if (modelChanged(err)) return paused();
         setStatus(problemText(err));
       }
     });
@@ -205,6 +219,7 @@
       render(await send("GET", base + "/session"));
     } catch (err) {
       if (err.status === 401) { forget(); return consent(); }
+      if (modelChanged(err)) return paused();
       message("Something went wrong", problemText(err));
     }
   }
