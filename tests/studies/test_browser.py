@@ -7,6 +7,7 @@ admin link, sees the three completed sessions, and downloads the answers CSV wit
 page's own button; its rows must be exactly the clicks, in order, with response times. Then
 the researcher closes the study from the page.
 Throughout, every image a participant's browser fetched must be an opaque stimulus URL.
+A study made under another model than the service runs tells its participant it is paused.
 """
 
 from __future__ import annotations
@@ -19,6 +20,9 @@ from pathlib import Path
 import httpx
 import pytest
 from selenium.webdriver.common.by import By
+from sqlalchemy import create_engine, text
+
+from app.studies.database import database_url as sqlalchemy_url
 
 from tests.studies.browser import Browser, installed
 from tests.studies.conftest import missing
@@ -112,3 +116,20 @@ def test_three_participants_and_the_admin_export(service: ServiceProcess) -> Non
         api = client.get(f"/v1/studies/{study['id']}/answers.csv", headers=bearer(study["admin_token"]))
         closed = client.get(f"/v1/studies/{study['id']}").json()["open"]
     assert api.text == downloaded and closed is False
+
+
+def test_a_study_of_another_model_tells_its_participant_it_is_paused(service: ServiceProcess) -> None:
+    with httpx.Client(base_url=service.base, timeout=30) as client:
+        study = create(client, spec=SMALL_SPEC, demographics={"age": False, "sex": False})
+    # As if created by another version of the service: no participant request has read it yet.
+    engine = create_engine(sqlalchemy_url(service.database_url, service.data_dir))
+    with engine.begin() as connection:
+        connection.execute(text("UPDATE studies SET drawn_by = :d WHERE id = :id"), {"id": study["id"], "d": (
+            '{"libraries": {}, "model": {}, "model_key": "' + "0" * 64 + '", "package": "0.1.0"}')})
+    engine.dispose()
+    with Browser() as browser:
+        browser.open(service.base + study["participant_url"])
+        browser.click("#agree")
+        browser.wait(lambda d: browser.heading() == "This study is paused")
+        assert "0.1.0" not in browser.text("#app") and "model" not in browser.text("#app")
+        assert not any("/stimuli/" in u for u in browser.resource_urls())
