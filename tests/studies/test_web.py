@@ -382,8 +382,9 @@ def test_a_study_refuses_its_items_when_the_model_changed(client, monkeypatch, s
     admin = bearer(study["admin_token"])
     summary = client.get(f"/v1/studies/{sid}/summary", headers=admin).json()
     assert summary["model"]["same"] is False and summary["model"]["service"]["package"] == "99.0.0"
-    assert summary["sessions"]["started"] == 1 and summary["sessions"]["answers"] == (1 if step in ("state", "answer") else 0)
-    assert [r["model_key"] for r in export_rows(client, study)] == [before["model_key"]] * summary["sessions"]["answers"]
+    given = 1 if step in ("state", "answer") else 0  # the answer before the upgrade; nothing after it
+    assert summary["sessions"]["started"] == 1 and summary["sessions"]["answers"] == given
+    assert [r["model_key"] for r in export_rows(client, study)] == [before["model_key"]] * given
 
 
 def test_a_finished_participant_is_still_told_they_are_done(client, monkeypatch) -> None:
@@ -394,3 +395,19 @@ def test_a_finished_participant_is_still_told_they_are_done(client, monkeypatch)
         current = answer(client, sid, token, current["item"]["position"], "fear").json()
     _upgraded(monkeypatch)
     assert state(client, sid, token)["stage"] == "done"
+
+
+def test_a_study_made_before_studies_kept_their_model_is_served_as_before(client, database_url: str,
+                                                                         monkeypatch) -> None:
+    study = create(client, spec=SMALL_SPEC, demographics={"age": False, "sex": False})
+    engine = create_engine(sqlalchemy_url(database_url, "."))
+    with engine.begin() as connection:
+        connection.execute(text("UPDATE studies SET drawn_by = NULL WHERE id = :id"), {"id": study["id"]})
+    engine.dispose()
+    _upgraded(monkeypatch)
+    token, current = start(client, study["id"])
+    assert current["stage"] == "items"
+    assert answer(client, study["id"], token, 1, "fear").status_code == 200
+    summary = client.get(f"/v1/studies/{study['id']}/summary", headers=bearer(study["admin_token"])).json()
+    assert summary["model"]["study"] is None and summary["model"]["same"] is None
+    assert [(r["facestim_version"], r["model_key"]) for r in export_rows(client, study)] == [("", "")]
