@@ -5,6 +5,9 @@ business). Domain errors (`app.studies.errors`) become RFC 9457 problems here an
 The service's HTTP layer is reached in two places only: the problem type every error is
 answered with (`app.problems`), and the two callables `studies_router` is given, which name
 a face by its opaque stimulus URL and by its key.
+
+What draws the faces (`app.versions.model_document`) is read at each request: a study is
+created under it, and its items are served only while the service still runs that model.
 """
 
 from __future__ import annotations
@@ -21,8 +24,8 @@ from fastapi import APIRouter, FastAPI, Request
 from pydantic import BaseModel
 from starlette.responses import Response, StreamingResponse
 
-from app.api.json_body import read_model
 from app import versions
+from app.api.json_body import read_model
 from app.api.problems import Issue, Problem, bad_request
 from app.config import Settings
 from app.forms import ANSWER_CHOICES, confusion_heatmap, group_chart, recognition_chart
@@ -81,8 +84,8 @@ def _problem(exc: StudyError) -> Problem:
         headers["WWW-Authenticate"] = "Bearer"
     if exc.status == 429:
         headers["Retry-After"] = str(getattr(exc, "retry_after", 10))
-    return Problem(exc.status, exc.code, exc.title, (Issue(exc.parameter, str(exc), exc.value, exc.allowed, exc.code),),
-                   headers=headers)
+    issue = Issue(exc.parameter, str(exc), exc.value, exc.allowed, exc.code)
+    return Problem(exc.status, exc.code, exc.title, (issue,), headers=headers)
 
 
 async def _call(fn: Callable[..., Any], *args: Any) -> Any:
@@ -180,7 +183,8 @@ def studies_router(config: Settings, stimulus_url: Callable[[dict], str],
 
         def run() -> dict[str, Any]:
             form_set = forms.form_set(settings.spec)  # an unsatisfiable design is refused before storing
-            study, token = store().create_study(settings, form_set.key, now_ms(), drawn_by=versions.model_document())
+            study, token = store().create_study(settings, form_set.key, now_ms(),
+                                                drawn_by=versions.model_document())
             return {"id": study.id, "admin_token": token, "participant_url": f"/studies/{study.id}",
                     "admin_url": f"/studies/{study.id}/admin#{token}",
                     "study": public_study(study, len(form_set.versions[0].items))}
