@@ -189,3 +189,11 @@ def test_every_bad_parameter_is_reported_at_once_and_before_the_limits(client: T
     assert client.post(f"{A}?fps=0", content=body, headers={"Content-Type": "text/csv"}).json()["parameter"] == "fps"  # before the body
     problem = client.post(A, content=body, headers={"Content-Type": "text/csv"}).json()
     assert problem["status"] == 422 and problem["type"].endswith("/invalid-series") and problem["parameter"] == "body"
+
+
+@pytest.mark.parametrize("digits", [400, 5000])
+def test_a_huge_integer_in_a_json_series_is_a_422_naming_the_item(client: TestClient, digits: int) -> None:
+    body = '[{"time":0,"au":12,"intensity":0},{"time":1%s,"au":12,"intensity":1}]' % ("0" * digits)
+    r = client.post(f"{A}?format=json", content=body, headers={"Content-Type": "application/json"})
+    assert r.status_code == 422 and r.json()["type"].endswith("/invalid-series")
+    assert r.json()["detail"].startswith("item 1, time:")

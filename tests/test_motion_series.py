@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import csv
+import io
 import json
 import math
+import sys
 
 import numpy as np
 import pytest
@@ -12,6 +15,8 @@ from hypothesis import strategies as st
 
 from app.motion.limits import MotionError
 from app.motion.series import SeriesOptions, read, resample
+
+DEFAULT_INT_DIGITS = sys.get_int_max_str_digits()
 
 OPENFACE_REG = [1, 2, 4, 5, 6, 7, 9, 10, 12, 14, 15, 17, 20, 23, 25, 26, 45]
 OPENFACE_CLASS = sorted([*OPENFACE_REG, 28])
@@ -169,6 +174,13 @@ BAD = [
     (b'[{"time": "0", "au": 12, "intensity": 0.1}]', {}, "not a finite number"),
     (b'[{"time": 0, "au": true, "intensity": 0.1}]', {}, "not an action unit"),
     (b"[" * 100000, {}, "not valid JSON"),
+    (b'[{"time": 0, "au": 12, "intensity": 0}, {"time": 1%s, "au": 12, "intensity": 1}]' % (b"0" * 400), {},
+     "item 1, time: '1000.*not a finite number"),
+    (b'[{"time": 0, "au": 12, "intensity": 0}, {"time": 1%s, "au": 12, "intensity": 1}]' % (b"0" * 5000), {},
+     "item 1, time: '1000.*not a finite number"),
+    (b'[{"time": 0, "au": 1%s, "intensity": 0}]' % (b"0" * 5000), {}, "item 0: '1000.*not an action unit"),
+    (b'[{"time": 0, "au": 12, "intensity": -1%s}]' % (b"0" * 400), {}, "item 0, intensity: '-1000.*not a finite"),
+    (b"time,au,intensity\n0,12,0\n1%s,12,1\n" % (b"0" * 5000), {}, "line 3, column time.*not a finite number"),
     (b"a,b,c\n1,2,3\n", {}, "cannot tell"),
     (openface_csv([{"t": 0.0}, {"t": 0.1}]).replace(b"pose_Tx", b"pose_Tq"), {}, "unknown column"),
     (openface_csv([{"t": 0.1}, {"t": 0.0}]), {}, "does not increase"),
@@ -252,3 +264,59 @@ def test_any_body_is_read_or_refused_with_a_domain_error(body: bytes, source: st
         assert str(exc) and exc.field == "body"
         return
     assert np.isfinite(series.percent).all() and not math.isnan(series.timing.duration)
+
+
+def huge_integer() -> st.SearchStrategy[int]:
+    """Integers past any float, up to past the digits Python parses from text."""
+    return st.integers(300, 5000).map(lambda digits: 10**digits - 1) | st.integers(-(2**70), 2**70)
+
+
+JSON_SCALARS = st.one_of(st.none(), st.booleans(), huge_integer(), st.floats(allow_nan=False),
+                         st.text(max_size=8), st.sampled_from(["AU12", "12", "au06", " 6 "]))
+JSON_VALUES = st.recursive(JSON_SCALARS, lambda inner: st.lists(inner, max_size=3)
+                           | st.dictionaries(st.text(max_size=4), inner, max_size=3), max_leaves=8)
+ROW_VALUES = st.one_of(JSON_SCALARS, JSON_VALUES, st.sampled_from([0, 0.5, 1, 12, 6]))
+JSON_ROWS = st.lists(st.fixed_dictionaries({"time": ROW_VALUES, "au": ROW_VALUES, "intensity": ROW_VALUES})
+                     | JSON_VALUES, max_size=6)
+
+
+def _json_text(doc) -> bytes:
+    sys.set_int_max_str_digits(0)  # writing the document, not reading it: the reader keeps Python's limit
+    try:
+        return json.dumps(doc).encode()
+    finally:
+        sys.set_int_max_str_digits(DEFAULT_INT_DIGITS)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.one_of(JSON_ROWS, JSON_VALUES))
+def test_any_json_document_is_read_or_refused_with_a_domain_error(doc) -> None:
+    options = SeriesOptions()
+    try:
+        series = resample(read(_json_text(doc), options, json_body=True), options, 25, False)
+    except MotionError as exc:
+        assert str(exc) and exc.field == "body" and exc.allowed
+        return
+    assert np.isfinite(series.percent).all()
+
+
+CSV_FIELDS = st.one_of(st.integers(300, 5000).map(lambda digits: "9" * digits), st.floats().map(str), st.text(max_size=6),
+                       st.sampled_from(["0", "0.5", "1", "12", "AU12", "nan", "inf", "-1", "1e999", ""]))
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.sampled_from([("time", "au", "intensity"), ("frame", "AU12", "FaceScore"),
+                        ("frame", "timestamp", "confidence", "success", "AU12_r")]).flatmap(
+    lambda header: st.tuples(st.just(header), st.lists(st.lists(CSV_FIELDS, min_size=len(header),
+                                                                max_size=len(header)), max_size=5))))
+def test_any_csv_rows_are_read_or_refused_with_a_domain_error(table) -> None:
+    header, rows = table
+    text = io.StringIO()
+    csv.writer(text).writerows([header, *rows])
+    options = SeriesOptions(source_fps=30) if "FaceScore" in header else SeriesOptions()
+    try:
+        series = resample(read(text.getvalue().encode(), options), options, 25, False)
+    except MotionError as exc:
+        assert str(exc) and exc.field == "body" and exc.allowed
+        return
+    assert np.isfinite(series.percent).all()

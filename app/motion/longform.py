@@ -27,6 +27,9 @@ from app.motion.tables import Table
 COLUMNS = ("time", "au", "intensity")
 _UNIT = re.compile(r"(?:AU|au)?0*([1-9][0-9]?)")
 ALLOWED = "rows of time (seconds), au (a unit number or AU12) and intensity (0..1)"
+# A float holds no integer of more digits (1.8e308), and Python refuses to parse an integer of
+# more than 4300: a longer integer is kept as its text, so the item that holds it is named.
+MAX_INTEGER_CHARS = 310
 
 
 def looks_like(header: tuple[str, ...]) -> bool:
@@ -46,7 +49,7 @@ def read_table(table: Table) -> Recorded:
 
 def read_json(text: str) -> Recorded:
     try:
-        doc = json.loads(text, parse_constant=_no_constant)
+        doc = json.loads(text, parse_constant=_no_constant, parse_int=_integer)
     except (json.JSONDecodeError, RecursionError) as exc:
         raise SeriesError(f"the body is not valid JSON ({exc})", "a JSON array of {time, au, intensity}") from None
     if not isinstance(doc, list):
@@ -76,10 +79,20 @@ def _no_constant(name: str) -> Any:
     raise SeriesError(f"the JSON holds {name}", "finite numbers (NaN and Infinity are not JSON)")
 
 
+def _integer(text: str) -> int | str:
+    return int(text) if len(text) <= MAX_INTEGER_CHARS else text
+
+
 def _number(value: Any, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+    number = math.nan
+    if isinstance(value, int | float) and not isinstance(value, bool):
+        try:
+            number = float(value)
+        except OverflowError:  # an integer beyond any float
+            pass
+    if not math.isfinite(number):
         raise SeriesError(f"{where}: {str(value)[:40]!r} is not a finite number", "a number")
-    return float(value)
+    return number
 
 
 def _unit(text: Any, where: str) -> int:
