@@ -242,11 +242,24 @@ def test_age_is_folded_into_the_population() -> None:
 
 
 @pytest.mark.parametrize(("query", "parameter"), [
-    ("population=3dfn-female", "population"), ("population=3dfn-female&age=90", "population"),
-    ("age=8", "population"), ("population=naw-18-25&age=8", "population"), ("population=3dfn-female&age=x", "age"),
-    ("population=martians:50,naw-18-25:50", "population")])
+    ("population=3dfn-female", "population"), ("population=3dfn-female&age=90", "age"),
+    ("age=8", "age"), ("population=naw-18-25&age=8", "age"), ("population=3dfn-female&age=x", "age"),
+    ("population=martians:50,naw-18-25:50", "population"), ("population=martians&age=8", "population")])
 def test_population_and_age_problems_name_their_parameter(query: str, parameter: str) -> None:
-    assert parameter in {i.parameter for i in problem(query).issues}
+    assert [i.parameter for i in problem(query).issues] == [parameter]
+
+
+@pytest.mark.parametrize(("query", "value", "allowed"), [
+    ("age=30", "30", ["3dfn-female with age 3..40", "3dfn-male with age 3..40", "3dfn with age 3..40"]),
+    ("age=99&population=3dfn", "99", ["3..40", "3dfn"]),
+    ("age=20&population=naw-18-25", "20", ["3dfn-female with age 3..40", "no age"]),
+])
+def test_an_age_problem_is_one_naming_the_age_and_the_ages_allowed(query: str, value: str,
+                                                                    allowed: list[str]) -> None:
+    [issue] = problem(query).issues
+    assert (issue.parameter, issue.value) == ("age", value)
+    assert all(fragment in issue.allowed for fragment in allowed), issue.allowed
+    assert "needs a population" not in issue.detail or "population=" not in query
 
 
 @pytest.mark.parametrize("query", ["emotion=fear&intensity=40", "stroke=navy&padding=0.1", "",

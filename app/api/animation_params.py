@@ -137,7 +137,8 @@ class _Found:
             self.issues.append(issue_of(exc))
         return None
 
-    def part(self, make: Callable[..., T], values: Mapping[str, Any], dependent: tuple[str, ...] = ()) -> T | None:
+    def part(self, make: Callable[..., T], values: Mapping[str, Any],
+             dependent: Mapping[str, str] | None = None) -> T | None:
         """`make(**values)`, every bad value reported as the face parser does (`build_part`; a hold
         is `dependent`: a hold of its duration); a series error or a cost over a limit is kept as
         `over`, the request's one answer."""
@@ -193,7 +194,7 @@ def parse_animation(raw: bytes | str) -> AnimationRequest:
     timing = found.part(Timing, {**_pick(given, TIMING), "loop": given.get("loop", kind.default_loop)})
     profile = None
     if not any(i.parameter == "duration" for i in found.issues):  # reported once, by the timing
-        profile = found.part(Profile, _pick(given, ("easing", "duration", "hold")), dependent=("hold",))
+        profile = found.part(Profile, _pick(given, ("easing", "duration", "hold")), dependent={"hold": "duration"})
     motion = None
     if profile is not None and transition and "from" in given and "to" in given:
         motion = found.attempt(lambda: TransitionMotion(given["from"], given["to"], profile))

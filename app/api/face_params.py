@@ -145,15 +145,17 @@ def transition_params() -> dict[str, Param]:
 
 
 def build_part(make: Callable[..., T], values: Mapping[str, Any], issues: list[Issue],
-               dependent: tuple[str, ...] = (), passing: tuple[type[InputError], ...] = ()) -> T | None:
+               dependent: Mapping[str, str] | None = None, passing: tuple[type[InputError], ...] = ()) -> T | None:
     """`make(**values)`, or None with the part's problems added to `issues`.
 
     The constructor stops at the first bad value; to report every bad value of the part, each
-    other value is then tried on its own (except `dependent` ones, which mean nothing alone:
-    a variant is a variant of its emotion). Only a failing request pays for that. Errors of the
+    other value is then tried on its own. A `dependent` value means nothing alone (a variant is a
+    variant of its emotion, an age an age of its population): it is tried with the value it
+    depends on, which is tried with it. Only a failing request pays for that. Errors of the
     `passing` kinds are the caller's to handle: raised from the whole call, and ignored from a
     value tried alone (over a limit only with the others' defaults is not that value's fault).
     """
+    dependent = dependent or {}
     try:
         return make(**values)
     except passing:
@@ -162,12 +164,14 @@ def build_part(make: Callable[..., T], values: Mapping[str, Any], issues: list[I
         found = [exc]
     for name, value in values.items():
         if name != found[0].field and name not in dependent:
+            riders = {d: values[d] for d, anchor in dependent.items() if anchor == name and d in values}
             try:
-                make(**{name: value})
+                make(**{name: value, **riders})
             except passing:
                 pass
             except InputError as exc:
-                found.append(exc)
+                if (exc.field, str(exc)) not in {(e.field, str(e)) for e in found}:
+                    found.append(exc)
     issues.extend(issue_of(exc) for exc in found)
     return None
 
@@ -176,9 +180,12 @@ _SHARED = (ExpressionSpec, RenderOptions)  # see _shared
 
 
 def _part(make: Callable[..., Any], names: tuple[str, ...], given: Mapping[str, Any], issues: list[Issue],
-          dependent: tuple[str, ...] = ()) -> Any:
-    """One part of the request from the given values (its constructor fills in the rest)."""
-    values = {n: given[n] for n in names if n in given}
+          dependent: Mapping[str, str] | None = None) -> Any:
+    """One part of the request from the given values (its constructor fills in the rest). A value
+    whose dependent did not parse is left out: judged without it, it would be wrongly blamed."""
+    unparsed = {i.parameter for i in issues}
+    blind = {anchor for d, anchor in (dependent or {}).items() if d in unparsed}
+    values = {n: given[n] for n in names if n in given and n not in blind}
     if make in _SHARED:
         try:
             return _shared(make, tuple((n, type(v), v) for n, v in values.items()))
@@ -228,9 +235,9 @@ def face_from_pairs(pairs: list[tuple[str, str]], suffix: str | None = None) -> 
     """The face for decoded (name, text) pairs (the command line gives them so)."""
     given, issues = read_pairs(pairs, face_params())
     issues += _conflicts(given, suffix)
-    identity = _part(IdentitySpec, IDENTITY, given, issues)
+    identity = _part(IdentitySpec, IDENTITY, given, issues, {"age": "population"})
     expression = None if any(i.parameter == "blend" for i in issues) else _part(ExpressionSpec, EXPRESSION, given,
-                                                                                 issues, ("variant",))
+                                                                                 issues, {"variant": "emotion"})
     drawing = _part(RenderOptions, DRAWING, given, issues)
     raise_if(issues)
     return FaceRequest(identity, expression, drawing, suffix or given.get("format", "svg"))
@@ -242,7 +249,7 @@ def parse_transition(raw: bytes | str) -> TransitionRequest:
     for required in ("from", "to"):
         if required not in given and not any(i.parameter == required for i in issues):
             issues.append(Issue(required, f"{required} is required", None, params[required].allowed))
-    identity = _part(IdentitySpec, IDENTITY, given, issues)
+    identity = _part(IdentitySpec, IDENTITY, given, issues, {"age": "population"})
     expression = _part(ExpressionSpec, ("intensity", "ruleset"), given, issues)
     drawing = _part(RenderOptions, DRAWING, given, issues)
     raise_if(issues)

@@ -40,8 +40,14 @@ _AGE_RE = re.compile(r"^\d{1,3}$")
 class PopulationError(InputError):
     """A population text or age a request gave that names no population; says what is allowed."""
 
-    def __init__(self, message: str, field: str = "population", value: object = None) -> None:
-        super().__init__(message, field=field, value=value, allowed=allowed_text())
+    def __init__(self, message: str, field: str = "population", value: object = None,
+                 allowed: str | None = None) -> None:
+        super().__init__(message, field=field, value=value, allowed=allowed or allowed_text())
+
+
+def _age_error(message: str, age: int, allowed: str | None = None) -> PopulationError:
+    """An age the population does not take: the age's fault, so it names the age and the ages allowed."""
+    return PopulationError(message, field="age", value=str(age), allowed=allowed or ages_text())
 
 
 def resolve_population(text: str | None = None, age: int | str | None = None) -> Population:
@@ -61,11 +67,11 @@ def _age(age: int | str | None) -> int | None:
         return None
     if isinstance(age, bool) or not isinstance(age, (int, str)):
         raise PopulationError(f"age {age!r} is not a whole number of years; allowed: {ages_text()}", field="age",
-                              value=age)
+                              value=age, allowed=ages_text())
     text = str(age).strip()
     if not _AGE_RE.match(text):
         raise PopulationError(f"age {age!r} is not a whole number of years; allowed: {ages_text()}", field="age",
-                              value=age)
+                              value=age, allowed=ages_text())
     return int(text)
 
 
@@ -74,7 +80,7 @@ def _resolve(text: str | None, age: int | None) -> Population:
     cat = anthropometry()
     if text is None:
         if age is not None:
-            raise PopulationError(f"age={age} needs a population with an age curve; allowed: {ages_text()}")
+            raise _age_error(f"age={age} needs a population with an age curve; allowed: {ages_text()}", age)
         return cat.populations[cat.default_population]
     if "," not in text and ":" not in text:
         return _named(text, age)
@@ -90,12 +96,13 @@ def _named(pid: str, age: int | None) -> Population:
             raise PopulationError(f"population {pid!r} is an age curve and needs an age; allowed: age= an integer "
                                   f"{first}..{last}, or one year's population such as {curve.member_at(first)!r}")
         if not first <= age <= last:
-            raise PopulationError(f"age={age} is outside {pid!r}'s ages; allowed: an integer {first}..{last}")
+            raise _age_error(f"age={age} is outside the ages of {pid!r}; allowed: an integer {first}..{last}", age,
+                             f"an integer {first}..{last} (the ages of {pid})")
         return cat.populations[curve.member_at(age)]
     if pid in cat.populations:
         if age is not None:
-            raise PopulationError(f"age={age} applies to age curves only; {pid!r} has a fixed age; allowed: "
-                                  f"{ages_text()}, or no age")
+            raise _age_error(f"age={age} applies to age curves only; {pid!r} has a fixed age; allowed: "
+                             f"{ages_text()}, or no age", age, f"{ages_text()}; or no age with {pid}")
         return cat.populations[pid]
     close = difflib.get_close_matches(pid, [*cat.populations, *cat.curves], n=3, cutoff=0.75)
     hint = f" (did you mean {', '.join(close)}?)" if close else ""
