@@ -2,13 +2,16 @@
 
 Every POST route that takes JSON reads it here, so an empty body, malformed JSON and JSON that
 is not a valid request are answered alike everywhere: 400 `invalid-json` for the first two,
-422 `invalid-body` naming each field by its path (`spec.versions`) for the last. The media
-type is checked before any route runs (app.api.limits: a 415).
+422 `invalid-body` naming each field by its path (`spec.versions`) for the last. A key given
+twice in one object is a 422 naming it: a JSON parser keeps one of the two silently (RFC 8259
+4: names SHOULD be unique; pydantic keeps the last), so the other would be dropped unseen.
+The media type is checked before any route runs (app.api.limits: a 415).
 """
 
 from __future__ import annotations
 
-from typing import TypeVar
+import json
+from typing import Any, TypeVar
 
 from pydantic import BaseModel, ValidationError
 
@@ -25,11 +28,55 @@ def read_model(model: type[M], raw: bytes, *, empty_is: bytes | None = None, exp
                           (Issue("body", "the body is empty", None, expected or f"a JSON {model.__name__} object"),))
         raw = empty_is
     try:
-        return model.model_validate_json(raw)
+        found = model.model_validate_json(raw)
     except ValidationError as exc:
         errors = exc.errors(include_url=False)
         if any(e.get("type") == "json_invalid" for e in errors):
             detail = "; ".join(str(e.get("msg")) for e in errors if e.get("type") == "json_invalid")
             raise Problem(400, "invalid-json", "Malformed JSON body",
                           (Issue("body", detail, None, "a JSON object"),)) from None
+        _refuse_duplicates(raw)  # the value the model judged may not be the one the client meant
         raise Problem(422, "invalid-body", "Invalid request body", tuple(validation_issues(errors))) from None
+    _refuse_duplicates(raw)
+    return found
+
+
+def _refuse_duplicates(raw: bytes) -> None:
+    repeated = duplicate_key(raw)
+    if repeated is not None:
+        path, key = repeated
+        raise Problem(422, "invalid-body", "Invalid request body",
+                      (Issue(path, f"the key {key!r} is given twice in one object", key, "each key once per object"),))
+
+
+class _Pairs(dict):
+    """A JSON object as parsed, remembering the first key it was given twice."""
+
+    repeated: str | None = None
+
+
+def _pairs(items: list[tuple[str, Any]]) -> _Pairs:
+    out = _Pairs(items)
+    if len(out) != len(items):
+        seen: set[str] = set()
+        out.repeated = next(k for k, _ in items if k in seen or seen.add(k))  # type: ignore[func-returns-value]
+    return out
+
+
+def duplicate_key(raw: bytes) -> tuple[str, str] | None:
+    """(the path of the object, the key) of the first key given twice in one object of a body
+    pydantic has read as JSON; None when every object's keys are unique."""
+    try:
+        doc = json.loads(raw, object_pairs_hook=_pairs, parse_int=str, parse_float=str, parse_constant=str)
+    except (ValueError, RecursionError):  # read by pydantic, which is the judge of what is JSON
+        return None
+    stack: list[tuple[str, Any]] = [("", doc)]
+    while stack:
+        path, node = stack.pop(0)
+        if isinstance(node, _Pairs):
+            if node.repeated is not None:
+                return (f"{path}.{node.repeated}" if path else node.repeated), node.repeated
+            stack += [(f"{path}.{k}" if path else k, v) for k, v in node.items()]
+        elif isinstance(node, list):
+            stack += [(f"{path}.{i}" if path else str(i), v) for i, v in enumerate(node)]
+    return None
