@@ -232,3 +232,18 @@ def test_png_is_rasterized_from_the_svg(client: TestClient) -> None:
 def test_form_params_with_unicode_seed(client: TestClient) -> None:
     r = client.get(f"/v1/faces.svg?seed={quote('joão')}")
     assert r.status_code == 200
+
+
+@pytest.mark.parametrize("row", [{"version": True, "position": 1}, {"version": 1, "position": True},
+                                 {"version": 1, "position": 1, "age": False}])
+def test_analysis_rows_take_no_booleans(client: TestClient, row: dict) -> None:
+    rows = [{"respondent": "a", "answer": "happy", **row}]
+    r = post_analysis(client, {"spec": {"versions": 2}, "answers": rows})
+    assert r.status_code == 422 and r.json()["parameter"] == "answers"
+    assert "boolean" in r.json()["detail"] and "row 0" in r.json()["detail"]
+
+
+@pytest.mark.parametrize("body", [{"versions": "2"}, {"versions": 2.0}, {"no_same_emotion_adjacent": "no"},
+                                  {"size": True}])
+def test_a_form_spec_takes_no_lax_values(client: TestClient, body: dict) -> None:
+    assert post_forms(client, body).status_code == 422

@@ -36,7 +36,7 @@ class AnswerKey(BaseModel):
     """An answer key as POST /v1/forms?format=answer-key (or the ZIP's researcher/answer_key.json)
     exported it: only its spec is needed, and its set key proves the spec was not edited."""
 
-    model_config = ConfigDict(extra="ignore", frozen=True)
+    model_config = ConfigDict(extra="ignore", frozen=True, strict=True)
 
     format: Literal["facestim.answer-key/1"]
     set_key: str
@@ -53,13 +53,24 @@ class AnswerKey(BaseModel):
 class AnalysisRequest(BaseModel):
     """The body of POST /v1/analysis: the answers, and the spec or answer key of their forms."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
 
     spec: FormSpec | None = None
     answer_key: AnswerKey | None = None
     answers: str | list[dict[str, str | int | float | None]]
     age_bins: list[int] = Field(default_factory=lambda: [25, 55])
     include_repeats: bool = True
+
+    @field_validator("answers", mode="before")
+    @classmethod
+    def _no_bool_fields(cls, value: Any) -> Any:
+        # true is no version, position or age; said once, not as each type of the union it is not
+        for k, row in enumerate(value if isinstance(value, list) else ()):
+            flag = next((c for c, v in row.items() if isinstance(v, bool)), None) if isinstance(row, dict) else None
+            if flag is not None:
+                raise ValueError(f"answers row {k}: {flag}={row[flag]!r} is a boolean; allowed: a number, text "
+                                 "or null")
+        return value
 
     @model_validator(mode="after")
     def _one_design(self) -> AnalysisRequest:

@@ -67,7 +67,7 @@ def _emotion_name(field: str, value: Any, allowed: tuple[str, ...]) -> str:
 class FormSpec(BaseModel):
     """What to put in a set of forms, how to order it and how to draw its faces."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
 
     emotions: list[str] = Field(default_factory=lambda: list(EMOTIONS))
     intensities: list[int] = Field(default_factory=lambda: [25, 50, 75, 100])

@@ -58,7 +58,7 @@ def clean_text(field: str, value: Any, max_length: int, *, multiline: bool = Fal
 class Question(BaseModel):
     """A demographic question besides age and sex: a choice, a number or a short text."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
 
     id: str
     label: str
@@ -127,7 +127,7 @@ class Question(BaseModel):
 class Demographics(BaseModel):
     """Which demographic questions the study asks."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
 
     age: bool = True
     sex: bool = True
@@ -146,7 +146,7 @@ class Demographics(BaseModel):
 class StudySettings(BaseModel):
     """The body of POST /v1/studies."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
 
     title: str
     consent: str = "Taking part is voluntary and anonymous. You may stop at any time."
@@ -203,7 +203,7 @@ class StudySettings(BaseModel):
 class Consent(BaseModel):
     """The body that starts a session: the participant agreed to the consent text."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
 
     consent: Literal[True]
 
@@ -211,7 +211,7 @@ class Consent(BaseModel):
 class DemographicAnswers(BaseModel):
     """What a participant gives on the demographics page (checked against the study's questions)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
 
     age: Annotated[int, Field(ge=AGE_RANGE[0], le=AGE_RANGE[1])] | None = None
     sex: Literal[SEXES] | None = None  # type: ignore[valid-type]
@@ -241,7 +241,7 @@ class DemographicAnswers(BaseModel):
 class ItemAnswer(BaseModel):
     """The body of one answer: which position it answers, the answer, and how long it took."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
 
     position: Annotated[int, Field(ge=1, le=10000)]
     answer: Literal[ANSWERS]  # type: ignore[valid-type]
@@ -251,6 +251,6 @@ class ItemAnswer(BaseModel):
 class OpenState(BaseModel):
     """The body of PATCH /v1/studies/{id}: open or close the study to new participants."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
 
     open: bool

@@ -10,9 +10,11 @@ from hypothesis import strategies as st
 from pydantic import ValidationError
 
 from app.studies.model import (
+    Consent,
     DemographicAnswers,
     Demographics,
     ItemAnswer,
+    OpenState,
     Question,
     StudySettings,
     clean_text,
@@ -91,3 +93,38 @@ def test_demographic_answers_only_what_is_asked() -> None:
 def test_item_answers_are_bounded(body: dict) -> None:
     with pytest.raises(ValidationError):
         ItemAnswer(**body)
+
+
+@pytest.mark.parametrize(("model", "body", "field"), [
+    (OpenState, '{"open": "no"}', "open"),
+    (OpenState, '{"open": "false"}', "open"),
+    (OpenState, '{"open": 0}', "open"),
+    (StudySettings, '{"title": "T", "open": "yes"}', "open"),
+    (StudySettings, '{"title": "T", "dont_know": 1}', "dont_know"),
+    (StudySettings, '{"title": "T", "max_participants": "100"}', "max_participants"),
+    (StudySettings, '{"title": "T", "item_seconds": true}', "item_seconds"),
+    (StudySettings, '{"title": "T", "demographics": {"age": "yes"}}', "demographics.age"),
+    (DemographicAnswers, '{"age": "34"}', "age"),
+    (DemographicAnswers, '{"age": true}', "age"),
+    (DemographicAnswers, '{"answers": {"q": true}}', "answers.q"),
+    (ItemAnswer, '{"position": 1, "answer": "happiness", "response_ms": "100"}', "response_ms"),
+    (ItemAnswer, '{"position": true, "answer": "happiness", "response_ms": 100}', "position"),
+    (ItemAnswer, '{"position": 1.0, "answer": "happiness", "response_ms": 100}', "position"),
+    (Consent, '{"consent": "true"}', "consent"),
+])
+def test_a_string_is_no_bool_or_number_and_a_bool_no_number(model, body: str, field: str) -> None:
+    with pytest.raises(ValidationError) as caught:
+        model.model_validate_json(body)
+    places = {".".join(map(str, e["loc"])) for e in caught.value.errors()}
+    assert any(place == field or place.startswith(f"{field}.") for place in places), places
+
+
+@pytest.mark.parametrize(("model", "body"), [
+    (OpenState, '{"open": false}'),
+    (StudySettings, '{"title": "T", "open": true, "item_seconds": 10, "demographics": {"age": false}}'),
+    (DemographicAnswers, '{"age": 34, "sex": "female", "answers": {"q": 3, "r": "text", "s": null}}'),
+    (ItemAnswer, '{"position": 1, "answer": "happiness", "response_ms": 100}'),
+    (Consent, '{"consent": true}'),
+])
+def test_what_the_pages_send_is_read(model, body: str) -> None:
+    model.model_validate_json(body)

@@ -153,6 +153,15 @@ def test_a_closed_study_takes_no_one_new_and_lets_the_others_finish(client) -> N
     start(client, sid)
 
 
+@pytest.mark.parametrize("body", [{"open": "no"}, {"open": "false"}, {"open": 0}])
+def test_a_study_opens_and_closes_only_on_a_boolean(client, body: dict) -> None:
+    study = create(client, spec=SMALL_SPEC)
+    admin = bearer(study["admin_token"])
+    r = client.patch(f"/v1/studies/{study['id']}", json=body, headers=admin)
+    assert r.status_code == 422 and r.json()["parameter"] == "open"
+    assert client.get(f"/v1/studies/{study['id']}", headers=admin).json()["open"] is True
+
+
 def test_session_starts_are_limited_per_study(client) -> None:
     limited = create(client, spec=SMALL_SPEC, sessions_per_minute=3)
     other = create(client, spec=SMALL_SPEC)
