@@ -245,6 +245,22 @@ def test_missing_columns_are_a_format_error(form_set: FormSet, answers: object) 
         analyse(answers, form_set)
 
 
+@pytest.mark.parametrize(("answers", "fragments"), [
+    ("respondent,respondent,version,position,answer\nr1,r2,1,1,happy\n", ["'respondent' 2 times"]),
+    ("respondent,version,position,answer,answer\nr1,1,1,happy,sad\n", ["'answer' 2 times"]),
+    ("respondent,version,position,answer,Response\nr1,1,1,happy,sad\n", ["'answer'", "'Response'"]),
+    ("participant;subject;version;position;answer\nr1;r2;1;1;happy\n", ["'respondent'", "'participant'"]),
+    ([{"respondent": "r", "version": 1, "position": 1, "answer": "happy", "response": "sad"}],
+     ["row 1", "'answer'", "'response'"]),
+    ([{"respondent": "r", "version": 1, "position": 1, "answer": "happy"},
+      {"respondent": "r", "version": 1, "position": 2, "answer": "happy", "Answer ": "sad"}], ["row 2", "'answer'"]),
+])
+def test_a_column_given_twice_is_a_format_error(form_set: FormSet, answers: object, fragments: list[str]) -> None:
+    with pytest.raises(AnswerFormatError) as caught:
+        analyse(answers, form_set)
+    assert all(f in str(caught.value) for f in fragments), str(caught.value)
+
+
 def test_practice_answers_are_excluded() -> None:
     form_set = build_form_set(FormSpec(versions=1, practice_items=2), fake_face_key)
     result = analyse(respondent_rows(form_set, "r", 1, "F", 30, correct), form_set)

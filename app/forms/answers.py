@@ -99,6 +99,8 @@ def _records(answers: str | bytes | Iterable[Mapping]) -> Iterable[tuple[int | N
         if not isinstance(record, Mapping):
             raise AnswerFormatError(f"answer rows must be dicts, got {type(record).__name__}")
         cleaned = {_header(k): "" if v is None else str(v).strip() for k, v in record.items()}
+        if len(cleaned) != len(record):
+            _refuse_repeated(list(record), f"answer row {index + 1}")
         if index == 0:
             _require_columns(set(cleaned))
         yield None, cleaned
@@ -120,6 +122,7 @@ def _csv_rows(text: str) -> Iterable[tuple[int | None, dict[str, str]]]:
     if header is None:
         raise AnswerFormatError("the answers CSV is empty; expected a header row")
     names = [_header(h) for h in header]
+    _refuse_repeated(header, "the answers CSV header")
     _require_columns(set(names))
     start = reader.line_num + 1
     for cells in reader:
@@ -129,6 +132,19 @@ def _csv_rows(text: str) -> Iterable[tuple[int | None, dict[str, str]]]:
                 record["__extra__"] = str(len(cells) - len(names))
             yield start, record
         start = reader.line_num + 1
+
+
+def _refuse_repeated(given: list, where: str) -> None:
+    """Two headers naming one column (`answer,answer`, or the aliases `answer,response`): reading
+    one would drop the other unseen."""
+    by_column: dict[str, list[str]] = {}
+    for name in given:
+        by_column.setdefault(_header(name), []).append(str(name).strip())
+    repeated = next(((c, names) for c, names in by_column.items() if len(names) > 1), None)
+    if repeated is not None:
+        column, names = repeated
+        raise AnswerFormatError(f"{where} gives the column {column!r} {len(names)} times "
+                                f"({', '.join(map(repr, names))}); give each column once")
 
 
 def _require_columns(columns: set[str]) -> None:
