@@ -777,15 +777,10 @@ paths:
                 anyOf:
                 - $ref: "#/components/schemas/Animation"
                 - $ref: "#/components/schemas/SpriteAtlas"
-        "304":
-          description: Not modified (If-None-Match matched the ETag)
-          headers:
-            ETag:
-              $ref: "#/components/headers/ETag"
-            Cache-Control:
-              $ref: "#/components/headers/CacheControl"
         "400":
           $ref: "#/components/responses/Problem400"
+        "412":
+          $ref: "#/components/responses/Problem412"
         "413":
           $ref: "#/components/responses/Problem413"
         "414":
@@ -2110,6 +2105,12 @@ components:
             $ref: "#/components/schemas/Problem"
     Problem413:
       description: The body is larger than the limit
+      content:
+        application/problem+json:
+          schema:
+            $ref: "#/components/schemas/Problem"
+    Problem412:
+      description: If-None-Match matched the ETag of the answer (a POST is not answered 304)
       content:
         application/problem+json:
           schema:

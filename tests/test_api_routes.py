@@ -136,6 +136,14 @@ def test_etag_and_304(client: TestClient) -> None:
     assert client.get("/v1/faces.png?emotion=happy&seed=77", headers={"If-None-Match": '"x"'}).status_code == 200
 
 
+@pytest.mark.parametrize("path", ["/v1/faces.png?emotion=happy&seed=77", "/v1/emotions",
+                                  "/v1/animations?emotion=happiness&seed=4&size=64&fps=5&format=gif"])
+def test_if_none_match_on_several_lines_is_read_whole(client: TestClient, path: str) -> None:
+    etag = client.get(path).headers["etag"]
+    again = client.get(path, headers=[("If-None-Match", '"other"'), ("If-None-Match", f"W/{etag}")])
+    assert again.status_code == 304 and again.headers["etag"] == etag
+
+
 def test_304_before_rendering(app, client: TestClient) -> None:
     key = app.state.service.face_key({"emotion": "disgust", "seed": 123456, "format": "png"})
     r = client.get("/v1/faces.png?emotion=disgust&seed=123456", headers={"If-None-Match": f'"{key}"'})

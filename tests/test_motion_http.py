@@ -69,9 +69,14 @@ def test_a_series_drives_the_face(client: TestClient) -> None:
     assert r.status_code == 200 and r.headers["content-type"] == "image/gif"
     assert r.headers["facestim-ignored-units"] == "AU14,AU17,AU28,AU45" and r.headers["cache-control"] == "no-store"
     assert Image.open(io.BytesIO(r.content)).n_frames == 11
-    again = client.post(f"{A}?format=gif&size=64&fps=10", content=body,
-                        headers={"If-None-Match": r.headers["etag"], "Content-Type": "text/csv"})
-    assert again.status_code == 304
+    for header in (r.headers["etag"], "*", f'"x", W/{r.headers["etag"]}'):
+        again = client.post(f"{A}?format=gif&size=64&fps=10", content=body,
+                            headers={"If-None-Match": header, "Content-Type": "text/csv"})
+        assert again.status_code == 412 and again.json()["type"].endswith("/precondition-failed")
+        assert again.headers["etag"] == r.headers["etag"]
+    other = client.post(f"{A}?format=gif&size=64&fps=10", content=body,
+                        headers={"If-None-Match": '"x"', "Content-Type": "text/csv"})
+    assert other.status_code == 200 and other.content == r.content
     doc = client.post(f"{A}?format=json&fps=10", content=body, headers={"Content-Type": "text/csv"}).json()
     assert doc["series"]["source"] == "openface" and doc["series"]["ignored_units"] == ["AU14", "AU17", "AU28", "AU45"]
     assert [f["action_units"].get("12", 0) for f in doc["frames"]] == pytest.approx([10.0 * k for k in range(11)])

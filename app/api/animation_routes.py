@@ -6,7 +6,8 @@
 
 GET answers are immutable and kept in the service's byte cache with the faces (one memory
 budget), and a matching If-None-Match is answered 304 before anything is drawn. POST
-answers carry their key as ETag but are not stored (like the other POST exports). A render
+answers carry their key as ETag but are not stored (like the other POST exports); a matching
+If-None-Match on a POST is a 412, as RFC 9110 says of methods other than GET and HEAD. A render
 runs in a worker thread, at most RENDER_SLOTS at once, and stops between faces when the
 client disconnects. Binary answers of a series list the units the model ignored in
 `Facestim-Ignored-Units`; the frame list (format=json) holds them with the rest of the
@@ -25,7 +26,7 @@ from starlette.responses import Response
 from app.api.animation_params import parse_animation, parse_series_animation
 from app.api.cache import Body, ByteLRU
 from app.api.plain_routes import route
-from app.api.responses import IMMUTABLE, NO_STORE, not_modified, not_modified_response, send
+from app.api.responses import IMMUTABLE, NO_STORE, not_modified, not_modified_response, precondition_failed, send
 from app.motion.compose import Animation, Cancelled, compose
 from app.motion.request import AnimationRequest, SeriesMotion
 
@@ -105,7 +106,7 @@ def add_animation_routes(app: FastAPI, cache: ByteLRU) -> None:
                                                _body_kind(request))
         etag = f'"{query.key}"'
         if not_modified(request, etag):
-            return not_modified_response(etag, NO_STORE)
+            raise precondition_failed(etag)
         drawn = await animator.render(request, query)
         if drawn is None:
             return Response(status_code=CLIENT_CLOSED)

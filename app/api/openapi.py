@@ -232,7 +232,7 @@ def _animation_operations() -> dict[str, Any]:
                               **_cached_headers(), "Facestim-Ignored-Units": {
                                   "description": "Units in the series the model does not draw (binary formats)",
                                   "schema": {"type": "string"}}}, "content": _animation_content()},
-                          "304": not_modified, **_problem_responses(400, 413, 414, 415, 422)},
+                          **_problem_responses(400, 412, 413, 414, 415, 422)},
         },
     }
 
@@ -251,6 +251,7 @@ def _components() -> dict[str, Any]:
                     415: "The body's Content-Type is not one the operation takes",
                     404: "No such resource (for a stimulus: the token is not valid)",
                     405: "Method not allowed", 413: "The body is larger than the limit",
+                    412: "If-None-Match matched the ETag of the answer (a POST is not answered 304)",
                     414: "The query string is longer than the limit",
                     422: "The body is well-formed but not a valid request (or an animation over the limits)"}
     spec_schema = FormSpec.model_json_schema(ref_template="#/components/schemas/{model}")

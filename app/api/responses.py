@@ -2,7 +2,9 @@
 
 An ETag is the body's key in quotes. If-None-Match uses the weak comparison (RFC 9110
 section 13.1.2), so `W/"k"` from an intermediary matches `"k"`; `*` matches anything.
-A 304 carries the ETag and Cache-Control a 200 would have, and no body.
+A header sent as several field lines is their comma-joined list (RFC 9110 section 5.3).
+A 304 carries the ETag and Cache-Control a 200 would have, and no body; a POST that
+matches is a 412 instead (`precondition_failed`).
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ from starlette.requests import Request
 from starlette.responses import Response
 
 from app.api.cache import Body
+from app.api.problems import Problem
 from app.api.encoding import VARY, accepts_gzip, gzipped
 
 IMMUTABLE = "public, max-age=31536000, immutable"
@@ -37,8 +40,17 @@ def etag_matches(header: str, etag: str) -> bool:
 
 
 def not_modified(request: Request, etag: str) -> bool:
-    header = request.headers.get("if-none-match")
-    return header is not None and etag_matches(header, etag)
+    lines = request.headers.getlist("if-none-match")
+    return bool(lines) and etag_matches(", ".join(lines), etag)
+
+
+def precondition_failed(etag: str) -> Problem:
+    """A matching If-None-Match on a method other than GET or HEAD: RFC 9110 section 13.1.2 says
+    the server "MUST respond with ... the 412 (Precondition Failed) status code for all other
+    request methods" (a 304 is for GET and HEAD only)."""
+    return Problem(412, "precondition-failed", "Precondition Failed",
+                   detail=f"If-None-Match matches {etag}, the ETag of this request's answer; the body was not made",
+                   headers={"ETag": etag})
 
 
 def not_modified_response(etag: str, cache_control: str) -> Response:
