@@ -167,10 +167,17 @@ def test_public_url_and_trusted_proxy_headers() -> None:
     assert url.startswith("https://proxy.example/v1/stimuli/")
 
 
-@pytest.mark.parametrize("host", ["evil.example/x", "a b", "<script>", "x" * 300])
+@pytest.mark.parametrize("host", ["evil.example/x", "a b", "<script>", "x" * 300, "evil.example:99999",
+                                  "evil.example:0", "evil.example:65536", "[::1]:70000"])
 def test_a_host_header_that_is_no_host_is_refused(client: TestClient, host: str) -> None:
     r = client.post("/v1/forms?format=jspsych&version=1", content="{}", headers={"Host": host, "Content-Type": "application/json"})
     assert r.status_code == 400 and r.json()["parameter"] == "host"
+
+
+@pytest.mark.parametrize("host", ["faces.example:1", "faces.example:65535", "[::1]:8080", "10.0.0.1"])
+def test_a_host_with_a_valid_port_is_kept(client: TestClient, host: str) -> None:
+    r = client.post("/v1/forms?format=jspsych&version=1", content="{}", headers={"Host": host, "Content-Type": "application/json"})
+    assert r.status_code == 200 and r.json()["preload"][0].startswith(f"http://{host}/v1/stimuli/")
 
 
 def test_readable_exports_keep_todays_urls(client: TestClient) -> None:

@@ -267,8 +267,9 @@ def test_the_first_test_item_differs_from_the_last_practice_item(practice_emotio
         assert first_test.emotion != last_practice.emotion, version.version
 
 
-@pytest.mark.parametrize("base_url", ["/v1/a,b", '/v1/a"b'])
-def test_base_url_may_not_hold_what_a_csv_cell_cannot(base_url: str) -> None:
+@pytest.mark.parametrize("base_url", ["/v1/a,b", '/v1/a"b', "//evil.example", "//evil.example/v1/faces",
+                                      "https://faces.example.org:99999/v1/faces", "https://faces.example.org:0/x"])
+def test_base_url_may_not_hold_what_a_csv_cell_cannot_or_another_host(base_url: str) -> None:
     with pytest.raises(ValidationError, match="base_url"):
         FormSpec(base_url=base_url)
 
@@ -283,3 +284,9 @@ def test_the_answer_choices_are_the_catalogues_emotions() -> None:
         for word in (emotion.id, emotion.label, *emotion.synonyms):
             assert normalize_answer(f"  {word.upper()} ") == emotion.id, word
     assert normalize_answer("boredom") is None
+
+
+@pytest.mark.parametrize("base_url", ["/v1/faces", "/lab/faces", "https://faces.example.org:8443/v1/faces",
+                                      "http://127.0.0.1:65535/v1/faces"])
+def test_base_url_takes_paths_and_http_urls(base_url: str) -> None:
+    assert FormSpec(base_url=base_url).base_url == base_url

@@ -5,7 +5,7 @@ it). Otherwise the address is the request's own: its scheme, its Host header and
 root path. `Forwarded` (RFC 7239) and the X-Forwarded-Proto/-Host/-Prefix headers are read
 only when FACESTIM_TRUST_PROXY says a proxy in front overwrites them; a client could
 otherwise make an export's URLs point anywhere. A Host that is not a host name, an IPv4 or
-a bracketed IPv6 address with an optional port is refused.
+a bracketed IPv6 address with an optional port 1..65535 is refused.
 """
 
 from __future__ import annotations
@@ -16,7 +16,8 @@ from starlette.requests import Request
 
 from app.api.problems import Issue, Problem
 
-_HOST = re.compile(r"([A-Za-z0-9.-]{1,253}|\[[0-9A-Fa-f:.]{2,45}\])(:[0-9]{1,5})?")
+_HOST = re.compile(r"([A-Za-z0-9.-]{1,253}|\[[0-9A-Fa-f:.]{2,45}\])(:(?P<port>[0-9]{1,5}))?")
+PORTS = range(1, 65536)
 _PREFIX = re.compile(r"(/[A-Za-z0-9._~%!$&'()*+,;=:@-]+)*")
 _FORWARDED_PAIR = re.compile(r'\s*(proto|host)\s*=\s*"?([^";,]*)"?', re.I)
 
@@ -24,7 +25,8 @@ _FORWARDED_PAIR = re.compile(r'\s*(proto|host)\s*=\s*"?([^";,]*)"?', re.I)
 def _bad(header: str, value: str) -> Problem:
     return Problem(400, "invalid-header", "Invalid request header",
                    (Issue(header, f"{header} {value[:80]!r} is not a host name with an optional port", value[:80],
-                          "a host name, an IPv4 address or a bracketed IPv6 address, with an optional :port"),))
+                          "a host name, an IPv4 address or a bracketed IPv6 address, with an optional :port "
+                          "1..65535"),))
 
 
 def _forwarded(request: Request) -> tuple[str | None, str | None, str]:
@@ -55,6 +57,7 @@ def public_root(request: Request, public_url: str | None, trust_proxy: bool) -> 
     if not host:
         server = request.scope.get("server") or ("localhost", None)
         host = server[0] if server[1] in (None, 80, 443) else f"{server[0]}:{server[1]}"
-    if not _HOST.fullmatch(host):
+    form = _HOST.fullmatch(host)
+    if form is None or (form.group("port") is not None and int(form.group("port")) not in PORTS):
         raise _bad("host", host)
     return f"{scheme}://{host}{prefix}{request.scope.get('root_path', '').rstrip('/')}"

@@ -35,7 +35,9 @@ _RULESET_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.:-]{0,63}$")
 # The readable image URLs' base: an http(s) URL or an absolute path, of URL characters only (no
 # spaces, quotes, commas, '?' or '#'); it goes into CSV cells and HTML attributes.
 MAX_BASE_URL = 512
-_BASE_URL_RE = re.compile(r"(https?://[A-Za-z0-9.-]+(:[0-9]{1,5})?)?(/[A-Za-z0-9._~%!$&'()*+;=:@/-]*)?")
+# A path must not start with "//": a browser reads "//evil.example/x" as another host's URL.
+_BASE_URL_RE = re.compile(r"(https?://[A-Za-z0-9.-]+(:(?P<port>[0-9]{1,5}))?)?(?!//)(/[A-Za-z0-9._~%!$&'()*+;=:@/-]*)?")
+PORTS = range(1, 65536)
 
 
 def _int_in(field: str, value: Any, low: int, high: int) -> int:
@@ -172,13 +174,15 @@ class FormSpec(BaseModel):
     @field_validator("base_url", mode="before")
     @classmethod
     def _check_base_url(cls, value: Any) -> str:
-        if (not isinstance(value, str) or not value or value.endswith("/") or len(value) > MAX_BASE_URL
-                or not _BASE_URL_RE.fullmatch(value)):
+        form = _BASE_URL_RE.fullmatch(value) if isinstance(value, str) and len(value) <= MAX_BASE_URL else None
+        if (form is None or not value or value.endswith("/")
+                or (form.group("port") is not None and int(form.group("port")) not in PORTS)):
             shown = value if not isinstance(value, str) or len(value) <= 80 else value[:80] + "..."
             raise ValueError(
                 f"base_url={shown!r}; allowed: at most {MAX_BASE_URL} characters, an http(s) URL or an absolute "
-                "path such as /v1/faces or https://faces.example.org/v1/faces, of URL characters (no spaces, "
-                "quotes, commas, '?' or '#') and no trailing '/' (the format is appended as '.png' or '.svg')"
+                "path such as /v1/faces (not //host/...) or https://faces.example.org/v1/faces (a port 1..65535), "
+                "of URL characters (no spaces, quotes, commas, '?' or '#') and no trailing '/' (the format is "
+                "appended as '.png' or '.svg')"
             )
         return value
 
