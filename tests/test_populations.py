@@ -50,7 +50,8 @@ def test_an_age_curve_with_an_age_is_one_years_population(text: str, age, expect
 @pytest.mark.parametrize(("text", "expected", "weights"), [
     ("naw-18-25-female:50,hk-chinese-18-35-female:50", "hk-chinese-18-35-female,naw-18-25-female", ()),
     ("naw-18-25-female:1,hk-chinese-18-35-female:3", "hk-chinese-18-35-female:3,naw-18-25-female:1", (3, 1)),
-    ("naw-18-25-female:30,naw-18-25-female:20,kenyan-18-30-male:50", "kenyan-18-30-male,naw-18-25-female", ()),
+    ("naw-18-25-female:50,naw-18-25:50,kenyan-18-30-male:50",  # a profile reached twice: its shares add up
+     "kenyan-18-30-male:2,naw-18-25-female:3,naw-18-25-male:1", (2, 3, 1)),
     ("naw-18-25-male,naw-18-25-female", "naw-18-25", ()),  # exactly the named population
     ("naw-18-25-female:70", "naw-18-25-female", ()),  # one member is that member
     ("naw-18-25:50,kenyan-18-30-female:50",  # a member of two profiles shares its weight between them
@@ -73,7 +74,8 @@ def test_a_mixture_says_what_it_is() -> None:
 
 @settings(max_examples=200, deadline=None)
 @given(st.lists(st.tuples(st.sampled_from(PROFILES + ["naw-18-25", "kenyan-18-30", "3dfn-30"]),
-                          st.integers(1, 9_999_999) | st.integers(1, 100)), min_size=1, max_size=MAX_PARTS))
+                          st.integers(1, 9_999_999) | st.integers(1, 100)), min_size=1, max_size=MAX_PARTS,
+                unique_by=lambda member: member[0]))
 def test_canonical_ids_are_fixed_points_and_ignore_order(members: list[tuple[str, int]]) -> None:
     text = ",".join(f"{p}:{w}" for p, w in members)
     try:
@@ -104,6 +106,9 @@ def test_canonical_ids_are_fixed_points_and_ignore_order(members: list[tuple[str
     ("naw-18-25", 20, ["age=20", "fixed age", "3dfn-female with age 3..40"]),
     (None, 8, ["age=8", "age curve"]),
     ("naw-18-25-female:50,martians:50", None, ["'martians'"]),
+    ("naw-18-25-female:50,naw-18-25-female:50", None, ["'naw-18-25-female' appears twice", "once"]),
+    ("naw-18-25-female,hk-chinese-18-35-male,naw-18-25-female", None, ["'naw-18-25-female' appears twice"]),
+    ("3dfn-female,3dfn-female", 8, ["'3dfn-female' appears twice"]),
     ("naw-18-25-female:50,naw-18-25-male", None, ["weights to some members only"]),
     ("naw-18-25-female:0,naw-18-25-male:1", None, ["weight 0", "from 1"]),
     ("naw-18-25-female:999999,naw-18-25-male:2", None, ["sum 1000001", "at most 1000000"]),

@@ -8,7 +8,7 @@ Accepted forms (docs/data.md, "Populations"):
 - a mixture `id:weight,id:weight,...` (or `id,id,...` for equal shares) of any of the above: the
   seed's `profile` stream picks a profile with probability proportional to its weight (a member
   of several profiles shares its weight equally between them). An age applies to every member
-  that is an age curve. At most 16 profiles once expanded.
+  that is an age curve. Each member once; at most 16 profiles once expanded.
 
 The result's `id` is canonical, so that one population has one id and one cache key: a
 mixture's profiles are expanded, merged, sorted and their weights reduced to the smallest
@@ -124,6 +124,9 @@ def _mixture(text: str, age: int | None) -> Population:
         if weight == 0:
             raise PopulationError(f"population mixture weight 0 of {m.group(1)!r} is out of range; allowed: a "
                                   "whole number from 1 (leave the member out to give it no share)")
+        if any(pid == m.group(1) for pid, _ in members):
+            raise PopulationError(f"population mixture member {m.group(1)!r} appears twice; give each member once "
+                                  "(with the sum of its weights)", value=m.group(1), allowed="each member once")
         members.append((m.group(1), weight))
     if len({w is None for _, w in members}) > 1:
         raise PopulationError(f"population mixture {text!r} gives weights to some members only; allowed: "
