@@ -202,3 +202,14 @@ def test_a_huge_integer_in_a_json_series_is_a_422_naming_the_item(client: TestCl
     r = client.post(f"{A}?format=json", content=body, headers={"Content-Type": "application/json"})
     assert r.status_code == 422 and r.json()["type"].endswith("/invalid-series")
     assert r.json()["detail"].startswith("item 1, time:")
+
+
+@pytest.mark.parametrize(("body", "content_type"), [
+    (openface_csv([{"t": 0.0}, {"t": 0.1}]), "text/csv"),
+    (b"time,au,intensity\n0,12,0\n1,12,1\n", "text/csv"),
+    (b'[{"time": 0, "au": 12, "intensity": 0}, {"time": 1, "au": 12, "intensity": 1}]', "application/json"),
+])
+def test_source_fps_is_refused_where_it_changes_nothing(client: TestClient, body: bytes, content_type: str) -> None:
+    r = client.post(f"{A}?source_fps=30&format=json", content=body, headers={"Content-Type": content_type})
+    assert r.status_code == 400 and r.json()["parameter"] == "source_fps" and r.json()["value"] == "30.0"
+    assert client.post(f"{A}?format=json", content=body, headers={"Content-Type": content_type}).status_code == 200

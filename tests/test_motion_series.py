@@ -189,6 +189,11 @@ BAD = [
     (openface_csv([{"t": 0.0}, {"t": 0.1}]).replace(b", 0.98,", b", nan,", 1), {}, "not a finite number"),
     (openface_csv([{"t": 0.0}, {"t": 0.1}]), {"source": "py-feat"}, "unknown column"),
     (openface_csv([{"t": 0.0}, {"t": 0.1}]), {"face_id": 3}, "face_id 3 is not in the file"),
+    (openface_csv([{"t": 0.0}, {"t": 0.1}]), {"source_fps": 30}, "source_fps applies to py-feat"),
+    (openface_csv([{"t": 0.0}, {"t": 0.1}]), {"source_fps": 30, "source": "openface"}, "source_fps applies"),
+    (b"time,au,intensity\n0,12,0\n1,12,1\n", {"source_fps": 30}, "source_fps applies to py-feat"),
+    (b'[{"time": 0, "au": 12, "intensity": 0}, {"time": 1, "au": 12, "intensity": 1}]', {"source_fps": 30},
+     "source_fps applies to py-feat"),
     (b"face, confidence, AU01_r\n0, 0.9, 1.0\n", {}, "single images"),
     (b"frame, timestamp, confidence, success, AU01_c\n1, 0, 0.9, 1, 1\n", {}, "no intensity columns"),
     (pyfeat_csv([{"frame": 0, "score": 0.9}, {"frame": 1, "score": 0.9}]), {}, "source_fps"),
@@ -261,7 +266,7 @@ def test_any_body_is_read_or_refused_with_a_domain_error(body: bytes, source: st
     try:
         series = resample(read(body, options), options, 25, False)
     except MotionError as exc:
-        assert str(exc) and exc.field == "body"
+        assert str(exc) and exc.field in ("body", "source_fps") and exc.allowed
         return
     assert np.isfinite(series.percent).all() and not math.isnan(series.timing.duration)
 

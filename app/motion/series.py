@@ -90,9 +90,12 @@ def read(body: bytes, options: SeriesOptions, json_body: bool | None = None) -> 
     if is_json:
         if options.source not in ("auto", "long"):
             raise SeriesError(f"a JSON body is the long form, not {options.source}", "source=long or auto")
+        _no_source_fps(options, "long")
         return longform.read_json(text)
     table = read_csv(text)
     source = options.source if options.source != "auto" else detect(table.header)
+    if source != "py-feat":
+        _no_source_fps(options, source)
     if source == "openface":
         return openface.read(table, options.min_confidence, options.face_id)
     if options.face_id is not None:
@@ -100,6 +103,13 @@ def read(body: bytes, options: SeriesOptions, json_body: bool | None = None) -> 
     if source == "py-feat":
         return pyfeat.read(table, options.min_confidence, options.source_fps)
     return longform.read_table(table)
+
+
+def _no_source_fps(options: SeriesOptions, source: str) -> None:
+    # OpenFace and the long form give times: a frame rate would change nothing but the key.
+    if options.source_fps is not None:
+        raise MotionError(f"source_fps applies to py-feat files, which number frames; this {source} series gives "
+                          "times", field="source_fps", value=options.source_fps, allowed="leave source_fps out")
 
 
 def detect(header: tuple[str, ...]) -> str:
