@@ -301,6 +301,21 @@ def test_tampered_stimulus_is_a_404_problem(app, client: TestClient, mangle) -> 
     assert r.status_code in (400, 404) and r.headers["content-type"] == "application/problem+json"
 
 
+@pytest.mark.parametrize(("mangle", "said"), [
+    (lambda p: p.replace(".png", ""), "has no suffix"),
+    (lambda p: p.replace(".png", ".gif"), "not .gif"),
+    (lambda p: p.replace(".png", ".a-b"), "stimuli are .png or .svg"),
+])
+def test_a_stimulus_without_its_suffix_says_so_and_does_not_echo_the_token(app, client: TestClient, mangle,
+                                                                            said: str) -> None:
+    from app.api.face_params import parse_face as face_from_query
+
+    path = mangle(app.state.service.stimulus_path(face_from_query("emotion=anger&seed=3", "png")))
+    token = path.removeprefix("/v1/stimuli/").split(".")[0]
+    problem = client.get(path).json()
+    assert said in problem["detail"] and token not in json.dumps(problem).replace(problem["instance"], "")
+
+
 @pytest.mark.parametrize("headers", [
     {"Origin": "https://evil.example", "Access-Control-Request-Method": "GET"},
     {"Origin": "https://lab.example", "Access-Control-Request-Method": "DELETE"},

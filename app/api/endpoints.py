@@ -48,6 +48,7 @@ from app.versions import content_key, versions
 
 TRANSITION_FORMAT = "facestim.transition/1"
 STIMULUS_FORMATS = ("png", "svg")
+MAX_SHOWN_SUFFIX = 8  # a longer "suffix" is more likely part of a token than a format
 FORM_ITEM_BYTES = 2048  # what one item of a cached form set holds in memory (measured: 1.7-1.8 kB)
 RETRY_AFTER_S = 5
 
@@ -142,7 +143,8 @@ class Service:
     def stimulus(self, token: str, suffix: str) -> Body:
         """The face a stimulus token names, with an ETag keyed by the secret."""
         if suffix not in STIMULUS_FORMATS:
-            raise InvalidToken(f"stimuli are .png or .svg, not .{suffix}")
+            shown = f", not .{suffix}" if suffix.isalnum() and len(suffix) <= MAX_SHOWN_SUFFIX else ""
+            raise InvalidToken(f"stimuli are .png or .svg{shown}")
         body = self.face(parse_face(self.tokens.open("stimulus", token), suffix))
         return Body(body.content, body.media_type, self.tokens.etag(body.key))
 

@@ -36,6 +36,7 @@ from app.api.responses import (
 from app.config import Settings
 from app.model_docs import DOCUMENTS
 from app.readiness import ModelNotReady, check_model
+from app.stimuli import InvalidToken
 
 POST = ("POST",)
 FACE_SUFFIXES = (None, "svg", "png", "json")
@@ -115,7 +116,9 @@ def add_routes(app: FastAPI, service: Service, config: Settings) -> None:
     @route(app, "/v1/stimuli/{name}")
     async def stimuli(request: Request) -> Response:
         _no_query(request)
-        token, _, suffix = request.path_params["name"].rpartition(".")
+        token, dot, suffix = request.path_params["name"].rpartition(".")
+        if not dot:  # said without the name: it is a token, which a problem never echoes
+            raise InvalidToken("the stimulus URL has no suffix; stimuli are <token>.png or <token>.svg")
         return send(request, await slots.run(service.stimulus, token, suffix), IMMUTABLE)
 
     @route(app, "/v1/transitions")
