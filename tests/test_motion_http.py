@@ -213,3 +213,12 @@ def test_source_fps_is_refused_where_it_changes_nothing(client: TestClient, body
     r = client.post(f"{A}?source_fps=30&format=json", content=body, headers={"Content-Type": content_type})
     assert r.status_code == 400 and r.json()["parameter"] == "source_fps" and r.json()["value"] == "30.0"
     assert client.post(f"{A}?format=json", content=body, headers={"Content-Type": content_type}).status_code == 200
+
+
+def test_a_page_on_another_origin_can_read_the_ignored_units(client: TestClient) -> None:
+    body = openface_csv([{"t": i / 10, "aus": {12: 1.0, 45: 2.0}} for i in range(11)])
+    r = client.post(f"{A}?format=gif&size=64&fps=5", content=body,
+                    headers={"Content-Type": "text/csv", "Origin": "https://lab.example"})
+    assert r.status_code == 200 and r.headers["facestim-ignored-units"]
+    exposed = {h.strip().lower() for h in r.headers["access-control-expose-headers"].split(",")}
+    assert "facestim-ignored-units" in exposed

@@ -31,6 +31,7 @@ from app.motion.compose import Animation, Cancelled, compose
 from app.motion.request import AnimationRequest, SeriesMotion
 
 PATH = "/v1/animations"
+IGNORED_UNITS = "Facestim-Ignored-Units"  # a series' units the model does not draw
 RENDER_SLOTS = 1  # animations are tens of faces each: one at a time leaves room for faces
 DISCONNECT_POLL_SECONDS = 0.1
 JSON_TYPES = ("application/json",)
@@ -114,7 +115,7 @@ def add_animation_routes(app: FastAPI, cache: ByteLRU) -> None:
         assert isinstance(query.motion, SeriesMotion)
         ignored = query.motion.series.report["ignored_units"]
         if ignored and query.format != "json":
-            headers["Facestim-Ignored-Units"] = ",".join(ignored)
+            headers[IGNORED_UNITS] = ",".join(ignored)
         return Response(drawn.content, media_type=drawn.media_type, headers=headers)
 
     # One route for both methods, so that a 405 names all of them in Allow.

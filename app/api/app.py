@@ -18,7 +18,7 @@ from fastapi import FastAPI
 from app import __version__
 from app.api import observe
 from app.api.access_log import AccessLog
-from app.api.animation_routes import add_animation_routes
+from app.api.animation_routes import IGNORED_UNITS, add_animation_routes
 from app.api.cors import ProblemCORSMiddleware
 from app.api.endpoints import Service
 from app.api.limits import Limits
@@ -84,7 +84,8 @@ def create_app(config: Settings | None = None) -> FastAPI:
     if config.cors_origins:
         app.add_middleware(ProblemCORSMiddleware, allow_origins=list(config.cors_origins), allow_methods=["GET", "HEAD", "POST"],
                            allow_headers=["Content-Type", "If-None-Match", "X-Request-ID"],
-                           expose_headers=["ETag", "Content-Disposition", "Content-Length", "X-Request-ID"],
+                           expose_headers=["ETag", "Content-Disposition", "Content-Length", "X-Request-ID",
+                                           IGNORED_UNITS],
                            max_age=86400)
     observe.install(app, metrics, AccessLog(config.access_log), service.cache)  # outermost: sees every response
     # Everything built so far (the model, its caches, the app) lives as long as the process:
