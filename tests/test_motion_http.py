@@ -222,3 +222,10 @@ def test_a_page_on_another_origin_can_read_the_ignored_units(client: TestClient)
     assert r.status_code == 200 and r.headers["facestim-ignored-units"]
     exposed = {h.strip().lower() for h in r.headers["access-control-expose-headers"].split(",")}
     assert "facestim-ignored-units" in exposed
+
+
+def test_ten_seconds_at_sixty_fps_is_within_the_frame_limit(client: TestClient) -> None:
+    ok = client.get(f"{A}?from=anger&to=happiness&fps=60&duration=10&format=json")
+    assert ok.status_code == 200 and len(ok.json()["frames"]) == 601
+    over = client.get(f"{A}?from=anger&to=happiness&fps=60&duration=10.1&format=json").json()
+    assert over["status"] == 422 and "606" in over["detail"] and over["allowed"].startswith("duration x fps at most 600")

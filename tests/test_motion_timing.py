@@ -22,7 +22,7 @@ def test_frame_durations_add_up_exactly(duration: float, rate: int, loop: bool) 
     try:
         timing = Timing(duration, rate, loop)
     except TooMuchWork:
-        assert max(1, round(duration * rate)) + (0 if loop else 1) > MAX_FRAMES
+        assert max(1, round(duration * rate)) > MAX_FRAMES
         return
     for clock in (1000, 100):
         ticks = timing.durations(clock)
@@ -48,6 +48,18 @@ def test_bad_timings_name_their_field(duration: float, rate: int, field: str) ->
         Timing(duration, rate, True)
     error = caught.value
     assert error.field == field and error.allowed and error.value is (duration if field == "duration" else rate)
+
+
+@pytest.mark.parametrize("loop", [True, False])
+@pytest.mark.parametrize(("duration", "rate", "fits"), [(10, 60, True), (24, 25, True), (30, 20, True),
+                                                        (10.008, 60, True), (10.009, 60, False), (24.04, 25, False)])
+def test_the_frame_limit_is_duration_times_fps(duration: float, rate: int, fits: bool, loop: bool) -> None:
+    if fits:
+        assert Timing(duration, rate, loop).intervals <= MAX_FRAMES
+        return
+    with pytest.raises(TooMuchWork, match=f"duration x fps = {round(duration * rate)} frames; at most 600") as caught:
+        Timing(duration, rate, loop)
+    assert caught.value.allowed.startswith("duration x fps at most 600")
 
 
 def test_gif_needs_frames_of_20_ms() -> None:

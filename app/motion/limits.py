@@ -4,7 +4,8 @@ An animation is bounded like every export (frames x pixels): the numbers below a
 limits the motion values are validated against where they are constructed, and the
 error names the limit it met, so a client knows what to change.
 
-    frames   at most MAX_FRAMES samples (600: 24 s at 25 fps, 10 s at 60 fps)
+    frames   duration x fps at most MAX_FRAMES (600: 24 s at 25 fps, 10 s at 60 fps; an
+             animation that does not loop shows one frame more, its still ending)
     pixels   frames x size x size at most MAX_PIXELS for the raster formats (2^25: 512
              frames of 256 px, 128 of 512 px, 32 of 1024 px); a sprite sheet of that
              many pixels is at most 7,900 px on a side, within the 16,384 px texture

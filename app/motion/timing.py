@@ -41,8 +41,8 @@ DEFAULT_FPS = 25  # PAL video's rate; smooth enough for a line drawing, and 40 m
 @dataclass(frozen=True)
 class Timing:
     """An animation's clock, validated and normalized where constructed: the duration in
-    whole milliseconds within DURATION_RANGE, an integer frame rate within FPS_RANGE, and at
-    most MAX_FRAMES samples."""
+    whole milliseconds within DURATION_RANGE, an integer frame rate within FPS_RANGE, and
+    duration x fps (the intervals n) at most MAX_FRAMES."""
 
     duration: float = DEFAULT_DURATION  # seconds
     fps: int = DEFAULT_FPS
@@ -56,8 +56,9 @@ class Timing:
         if not isinstance(self.loop, bool):
             raise MotionError(f"loop must be true or false, not {self.loop!r}", field="loop", value=self.loop,
                               allowed="true or false")
-        if self.frame_count > MAX_FRAMES:
-            raise TooMuchWork(f"{self.duration:g} s at {self.fps} fps is {self.frame_count} frames; "
+        # The bound is on duration x fps, as said: the frame a still (loop off) ending adds is not counted.
+        if self.intervals > MAX_FRAMES:
+            raise TooMuchWork(f"{self.duration:g} s at {self.fps} fps is duration x fps = {self.intervals} frames; "
                               f"at most {MAX_FRAMES}", field="fps", value=self.fps,
                               allowed=f"duration x fps at most {MAX_FRAMES} (a shorter duration or fewer fps)")
 
@@ -112,10 +113,10 @@ def timing_for_span(span: float, fps: int, loop: bool) -> Timing:
     if not math.isfinite(span) or span < low:
         raise SeriesError(f"the series spans {span!r} s; it must span at least {low:g} s",
                           f"rows whose times span {low:g}..{high:g} s")
-    allowed = f"a series of at most {min(high, (MAX_FRAMES - 1) / fps):g} s at {fps} fps (or fewer fps)"
+    allowed = f"a series of at most {min(high, MAX_FRAMES / fps):g} s at {fps} fps (or fewer fps)"
     if span > high:
         raise TooMuchWork(f"the series spans {span:g} s; at most {high:g} s", field="body", allowed=allowed)
-    if round(span * fps) + 1 > MAX_FRAMES:
-        raise TooMuchWork(f"the series spans {span:g} s, {round(span * fps) + 1} frames at {fps} fps; "
+    if round(span * fps) > MAX_FRAMES:
+        raise TooMuchWork(f"the series spans {span:g} s, span x fps = {round(span * fps)} frames at {fps} fps; "
                           f"at most {MAX_FRAMES} frames", field="body", allowed=allowed)
     return Timing(span, fps, loop)
