@@ -11,6 +11,7 @@ The media type is checked before any route runs (app.api.limits: a 415).
 from __future__ import annotations
 
 import json
+from functools import cache
 from typing import Any, TypeVar
 
 from pydantic import BaseModel, ValidationError
@@ -36,9 +37,15 @@ def read_model(model: type[M], raw: bytes, *, empty_is: bytes | None = None, exp
             raise Problem(400, "invalid-json", "Malformed JSON body",
                           (Issue("body", detail, None, "a JSON object"),)) from None
         _refuse_duplicates(raw)  # the value the model judged may not be the one the client meant
-        raise Problem(422, "invalid-body", "Invalid request body", tuple(validation_issues(errors))) from None
+        raise Problem(422, "invalid-body", "Invalid request body",
+                      tuple(validation_issues(errors, _schema(model)))) from None
     _refuse_duplicates(raw)
     return found
+
+
+@cache
+def _schema(model: type[BaseModel]) -> dict[str, Any]:
+    return model.model_json_schema()
 
 
 def _refuse_duplicates(raw: bytes) -> None:

@@ -26,6 +26,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.requests import ClientDisconnect
 from starlette.responses import Response
 
+from app.api.schema_allowed import allowed_at, is_tag
 from app.errors import DataError, InputError
 from app.forms.answers import AnswerFormatError
 from app.forms.shuffle import ConstraintError
@@ -164,17 +165,22 @@ def _allow(value: str) -> str:
 
 
 def _location(loc: Sequence[Any]) -> str:
-    parts = [str(p) for p in loc if p not in ("body", "query", "path")]
+    parts = [str(p) for p in loc if p not in ("body", "query", "path") and not is_tag(p)]
     return ".".join(parts) or "body"
 
 
-def validation_issues(errors: Sequence[dict[str, Any]]) -> list[Issue]:
-    """pydantic / FastAPI validation errors as issues naming the field (spec.versions, ...)."""
+def validation_issues(errors: Sequence[dict[str, Any]], schema: dict[str, Any] | None = None) -> list[Issue]:
+    """pydantic / FastAPI validation errors as issues naming the field (spec.versions, ...), with
+    what the field allows: what a validator said after "allowed:", else the field's constraints
+    in the model's JSON `schema`."""
     out = []
     for e in errors:
         message = str(e.get("msg", "invalid value")).removeprefix("Value error, ")
         value = e.get("input")
-        out.append(Issue(_location(e.get("loc", ())), message, None if value is None else shown(value)))
+        loc = e.get("loc", ())
+        said = message.partition("allowed: ")[2].strip() or None
+        allowed = said or (allowed_at(schema, loc) if schema is not None else None)
+        out.append(Issue(_location(loc), message, None if value is None else shown(value), allowed))
     return out
 
 
