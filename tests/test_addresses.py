@@ -176,7 +176,8 @@ def test_a_host_header_that_is_no_host_is_refused(client: TestClient, host: str)
 
 @pytest.mark.parametrize("host", ["faces.example:1", "faces.example:65535", "[::1]:8080", "10.0.0.1"])
 def test_a_host_with_a_valid_port_is_kept(client: TestClient, host: str) -> None:
-    r = client.post("/v1/forms?format=jspsych&version=1", content="{}", headers={"Host": host, "Content-Type": "application/json"})
+    headers = {"Host": host, "Content-Type": "application/json"}
+    r = client.post("/v1/forms?format=jspsych&version=1", content="{}", headers=headers)
     assert r.status_code == 200 and r.json()["preload"][0].startswith(f"http://{host}/v1/stimuli/")
 
 

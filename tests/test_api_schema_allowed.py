@@ -23,6 +23,7 @@ class Body(BaseModel):
 
     rounds: int = Field(10, ge=1, le=50)
     above: float = Field(1.0, gt=0)
+    share: float = Field(0.5, gt=0, le=1)
     name: str = Field("a", min_length=1, max_length=8, pattern="^[a-z]+$")
     kind: Literal["png", "svg"] = "png"
     seconds: Annotated[int, Field(ge=1, le=60)] | None = None
@@ -35,6 +36,7 @@ class Body(BaseModel):
     ('{"rounds": 0}', "rounds", "an integer 1..50"),
     ('{"rounds": "3"}', "rounds", "an integer 1..50"),
     ('{"above": 0}', "above", "a number > 0"),
+    ('{"share": 2}', "share", "a number > 0 and <= 1"),
     ('{"name": "ABC"}', "name", "text of 1..8 characters matching ^[a-z]+$"),
     ('{"name": ""}', "name", "text of 1..8 characters matching ^[a-z]+$"),
     ('{"kind": "gif"}', "kind", "one of: png, svg"),
@@ -42,7 +44,7 @@ class Body(BaseModel):
     ('{"tags": ["a", "b", "c", "d"]}', "tags", "a list of at most 3 items"),
     ('{"inner": {"low": 101}}', "inner.low", "an integer 0..100"),
     ('{"rows": [{"low": 0}, {"low": -1}]}', "rows.1.low", "an integer 0..100"),
-    ('{"colour": 1}', "colour", "the fields rounds, above, name, kind, seconds, tags, inner, rows"),
+    ('{"colour": 1}', "colour", "the fields rounds, above, share, name, kind, seconds, tags, inner, rows"),
 ])
 def test_allowed_is_the_fields_constraint(body: str, parameter: str, allowed: str) -> None:
     with pytest.raises(Problem) as caught:

@@ -305,7 +305,8 @@ def test_any_json_document_is_read_or_refused_with_a_domain_error(doc) -> None:
     assert np.isfinite(series.percent).all()
 
 
-CSV_FIELDS = st.one_of(st.integers(300, 5000).map(lambda digits: "9" * digits), st.floats().map(str), st.text(max_size=6),
+CSV_FIELDS = st.one_of(st.integers(300, 5000).map(lambda digits: "9" * digits),
+                       st.floats().map(str), st.text(max_size=6),
                        st.sampled_from(["0", "0.5", "1", "12", "AU12", "nan", "inf", "-1", "1e999", ""]))
 
 

@@ -70,17 +70,18 @@ def _one(node: dict[str, Any]) -> str | None:
     if "enum" in node:
         return "one of: " + ", ".join(map(str, node["enum"]))
     if "const" in node:
-        return repr(node["const"]).replace("'", "") if not isinstance(node["const"], bool) else str(node["const"]).lower()
+        return str(node["const"]).lower() if isinstance(node["const"], bool) else str(node["const"])
     kind = node.get("type")
     if kind in ("integer", "number"):
         low = node.get("minimum", node.get("exclusiveMinimum"))
         high = node.get("maximum", node.get("exclusiveMaximum"))
-        if low is not None and high is not None:
+        exclusive = "exclusiveMinimum" in node or "exclusiveMaximum" in node
+        if low is not None and high is not None and not exclusive:
             return f"{_TYPES[kind]} {low:g}..{high:g}"
-        if low is not None:
-            return f"{_TYPES[kind]} {'>' if 'exclusiveMinimum' in node else '>='} {low:g}"
-        if high is not None:
-            return f"{_TYPES[kind]} {'<' if 'exclusiveMaximum' in node else '<='} {high:g}"
+        bounds = [f"{'>' if 'exclusiveMinimum' in node else '>='} {low:g}" if low is not None else "",
+                  f"{'<' if 'exclusiveMaximum' in node else '<='} {high:g}" if high is not None else ""]
+        if any(bounds):
+            return f"{_TYPES[kind]} " + " and ".join(b for b in bounds if b)
     if kind == "string":
         low, high, pattern = node.get("minLength"), node.get("maxLength"), node.get("pattern")
         size = (f" of {low}..{high} characters" if low is not None and high is not None else
