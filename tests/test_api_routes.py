@@ -136,6 +136,14 @@ def test_etag_and_304(client: TestClient) -> None:
     assert client.get("/v1/faces.png?emotion=happy&seed=77", headers={"If-None-Match": '"x"'}).status_code == 200
 
 
+@pytest.mark.parametrize("path", ["/v1/faces.png?emotion=happy&seed=77", "/v1/emotions",
+                                  "/v1/animations?emotion=happiness&seed=4&size=64&fps=5&format=gif"])
+def test_if_none_match_on_several_lines_is_read_whole(client: TestClient, path: str) -> None:
+    etag = client.get(path).headers["etag"]
+    again = client.get(path, headers=[("If-None-Match", '"other"'), ("If-None-Match", f"W/{etag}")])
+    assert again.status_code == 304 and again.headers["etag"] == etag
+
+
 def test_304_before_rendering(app, client: TestClient) -> None:
     key = app.state.service.face_key({"emotion": "disgust", "seed": 123456, "format": "png"})
     r = client.get("/v1/faces.png?emotion=disgust&seed=123456", headers={"If-None-Match": f'"{key}"'})
@@ -294,6 +302,21 @@ def test_tampered_stimulus_is_a_404_problem(app, client: TestClient, mangle) -> 
     path = app.state.service.stimulus_path(face_from_query("emotion=anger&seed=3", "png"))
     r = client.get(mangle(path))
     assert r.status_code in (400, 404) and r.headers["content-type"] == "application/problem+json"
+
+
+@pytest.mark.parametrize(("mangle", "said"), [
+    (lambda p: p.replace(".png", ""), "has no suffix"),
+    (lambda p: p.replace(".png", ".gif"), "not .gif"),
+    (lambda p: p.replace(".png", ".a-b"), "stimuli are .png or .svg"),
+])
+def test_a_stimulus_without_its_suffix_says_so_and_does_not_echo_the_token(app, client: TestClient, mangle,
+                                                                            said: str) -> None:
+    from app.api.face_params import parse_face as face_from_query
+
+    path = mangle(app.state.service.stimulus_path(face_from_query("emotion=anger&seed=3", "png")))
+    token = path.removeprefix("/v1/stimuli/").split(".")[0]
+    problem = client.get(path).json()
+    assert said in problem["detail"] and token not in json.dumps(problem).replace(problem["instance"], "")
 
 
 @pytest.mark.parametrize("headers", [

@@ -69,9 +69,14 @@ def test_a_series_drives_the_face(client: TestClient) -> None:
     assert r.status_code == 200 and r.headers["content-type"] == "image/gif"
     assert r.headers["facestim-ignored-units"] == "AU14,AU17,AU28,AU45" and r.headers["cache-control"] == "no-store"
     assert Image.open(io.BytesIO(r.content)).n_frames == 11
-    again = client.post(f"{A}?format=gif&size=64&fps=10", content=body,
-                        headers={"If-None-Match": r.headers["etag"], "Content-Type": "text/csv"})
-    assert again.status_code == 304
+    for header in (r.headers["etag"], "*", f'"x", W/{r.headers["etag"]}'):
+        again = client.post(f"{A}?format=gif&size=64&fps=10", content=body,
+                            headers={"If-None-Match": header, "Content-Type": "text/csv"})
+        assert again.status_code == 412 and again.json()["type"].endswith("/precondition-failed")
+        assert again.headers["etag"] == r.headers["etag"]
+    other = client.post(f"{A}?format=gif&size=64&fps=10", content=body,
+                        headers={"If-None-Match": '"x"', "Content-Type": "text/csv"})
+    assert other.status_code == 200 and other.content == r.content
     doc = client.post(f"{A}?format=json&fps=10", content=body, headers={"Content-Type": "text/csv"}).json()
     assert doc["series"]["source"] == "openface" and doc["series"]["ignored_units"] == ["AU14", "AU17", "AU28", "AU45"]
     assert [f["action_units"].get("12", 0) for f in doc["frames"]] == pytest.approx([10.0 * k for k in range(11)])
@@ -232,3 +237,38 @@ def test_reading_a_series_waits_for_a_render_slot(monkeypatch) -> None:
 
     anyio.run(four)
     assert most[0] == 1
+
+
+@pytest.mark.parametrize("digits", [400, 5000])
+def test_a_huge_integer_in_a_json_series_is_a_422_naming_the_item(client: TestClient, digits: int) -> None:
+    body = '[{"time":0,"au":12,"intensity":0},{"time":1%s,"au":12,"intensity":1}]' % ("0" * digits)
+    r = client.post(f"{A}?format=json", content=body, headers={"Content-Type": "application/json"})
+    assert r.status_code == 422 and r.json()["type"].endswith("/invalid-series")
+    assert r.json()["detail"].startswith("item 1, time:")
+
+
+@pytest.mark.parametrize(("body", "content_type"), [
+    (openface_csv([{"t": 0.0}, {"t": 0.1}]), "text/csv"),
+    (b"time,au,intensity\n0,12,0\n1,12,1\n", "text/csv"),
+    (b'[{"time": 0, "au": 12, "intensity": 0}, {"time": 1, "au": 12, "intensity": 1}]', "application/json"),
+])
+def test_source_fps_is_refused_where_it_changes_nothing(client: TestClient, body: bytes, content_type: str) -> None:
+    r = client.post(f"{A}?source_fps=30&format=json", content=body, headers={"Content-Type": content_type})
+    assert r.status_code == 400 and r.json()["parameter"] == "source_fps" and r.json()["value"] == "30.0"
+    assert client.post(f"{A}?format=json", content=body, headers={"Content-Type": content_type}).status_code == 200
+
+
+def test_a_page_on_another_origin_can_read_the_ignored_units(client: TestClient) -> None:
+    body = openface_csv([{"t": i / 10, "aus": {12: 1.0, 45: 2.0}} for i in range(11)])
+    r = client.post(f"{A}?format=gif&size=64&fps=5", content=body,
+                    headers={"Content-Type": "text/csv", "Origin": "https://lab.example"})
+    assert r.status_code == 200 and r.headers["facestim-ignored-units"]
+    exposed = {h.strip().lower() for h in r.headers["access-control-expose-headers"].split(",")}
+    assert "facestim-ignored-units" in exposed
+
+
+def test_ten_seconds_at_sixty_fps_is_within_the_frame_limit(client: TestClient) -> None:
+    ok = client.get(f"{A}?from=anger&to=happiness&fps=60&duration=10&format=json")
+    assert ok.status_code == 200 and len(ok.json()["frames"]) == 601
+    over = client.get(f"{A}?from=anger&to=happiness&fps=60&duration=10.1&format=json").json()
+    assert over["status"] == 422 and "606" in over["detail"] and over["allowed"].startswith("duration x fps at most 600")

@@ -8,7 +8,7 @@ Accepted forms (docs/data.md, "Populations"):
 - a mixture `id:weight,id:weight,...` (or `id,id,...` for equal shares) of any of the above: the
   seed's `profile` stream picks a profile with probability proportional to its weight (a member
   of several profiles shares its weight equally between them). An age applies to every member
-  that is an age curve. At most 16 profiles once expanded.
+  that is an age curve. Each member once; at most 16 profiles once expanded.
 
 The result's `id` is canonical, so that one population has one id and one cache key: a
 mixture's profiles are expanded, merged, sorted and their weights reduced to the smallest
@@ -40,8 +40,14 @@ _AGE_RE = re.compile(r"^\d{1,3}$")
 class PopulationError(InputError):
     """A population text or age a request gave that names no population; says what is allowed."""
 
-    def __init__(self, message: str, field: str = "population", value: object = None) -> None:
-        super().__init__(message, field=field, value=value, allowed=allowed_text())
+    def __init__(self, message: str, field: str = "population", value: object = None,
+                 allowed: str | None = None) -> None:
+        super().__init__(message, field=field, value=value, allowed=allowed or allowed_text())
+
+
+def _age_error(message: str, age: int, allowed: str | None = None) -> PopulationError:
+    """An age the population does not take: the age's fault, so it names the age and the ages allowed."""
+    return PopulationError(message, field="age", value=str(age), allowed=allowed or ages_text())
 
 
 def resolve_population(text: str | None = None, age: int | str | None = None) -> Population:
@@ -61,11 +67,11 @@ def _age(age: int | str | None) -> int | None:
         return None
     if isinstance(age, bool) or not isinstance(age, (int, str)):
         raise PopulationError(f"age {age!r} is not a whole number of years; allowed: {ages_text()}", field="age",
-                              value=age)
+                              value=age, allowed=ages_text())
     text = str(age).strip()
     if not _AGE_RE.match(text):
         raise PopulationError(f"age {age!r} is not a whole number of years; allowed: {ages_text()}", field="age",
-                              value=age)
+                              value=age, allowed=ages_text())
     return int(text)
 
 
@@ -74,7 +80,7 @@ def _resolve(text: str | None, age: int | None) -> Population:
     cat = anthropometry()
     if text is None:
         if age is not None:
-            raise PopulationError(f"age={age} needs a population with an age curve; allowed: {ages_text()}")
+            raise _age_error(f"age={age} needs a population with an age curve; allowed: {ages_text()}", age)
         return cat.populations[cat.default_population]
     if "," not in text and ":" not in text:
         return _named(text, age)
@@ -90,12 +96,13 @@ def _named(pid: str, age: int | None) -> Population:
             raise PopulationError(f"population {pid!r} is an age curve and needs an age; allowed: age= an integer "
                                   f"{first}..{last}, or one year's population such as {curve.member_at(first)!r}")
         if not first <= age <= last:
-            raise PopulationError(f"age={age} is outside {pid!r}'s ages; allowed: an integer {first}..{last}")
+            raise _age_error(f"age={age} is outside the ages of {pid!r}; allowed: an integer {first}..{last}", age,
+                             f"an integer {first}..{last} (the ages of {pid})")
         return cat.populations[curve.member_at(age)]
     if pid in cat.populations:
         if age is not None:
-            raise PopulationError(f"age={age} applies to age curves only; {pid!r} has a fixed age; allowed: "
-                                  f"{ages_text()}, or no age")
+            raise _age_error(f"age={age} applies to age curves only; {pid!r} has a fixed age; allowed: "
+                             f"{ages_text()}, or no age", age, f"{ages_text()}; or no age with {pid}")
         return cat.populations[pid]
     close = difflib.get_close_matches(pid, [*cat.populations, *cat.curves], n=3, cutoff=0.75)
     hint = f" (did you mean {', '.join(close)}?)" if close else ""
@@ -117,6 +124,9 @@ def _mixture(text: str, age: int | None) -> Population:
         if weight == 0:
             raise PopulationError(f"population mixture weight 0 of {m.group(1)!r} is out of range; allowed: a "
                                   "whole number from 1 (leave the member out to give it no share)")
+        if any(pid == m.group(1) for pid, _ in members):
+            raise PopulationError(f"population mixture member {m.group(1)!r} appears twice; give each member once "
+                                  "(with the sum of its weights)", value=m.group(1), allowed="each member once")
         members.append((m.group(1), weight))
     if len({w is None for _, w in members}) > 1:
         raise PopulationError(f"population mixture {text!r} gives weights to some members only; allowed: "

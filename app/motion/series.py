@@ -90,9 +90,12 @@ def read(body: bytes, options: SeriesOptions, json_body: bool | None = None) -> 
     if is_json:
         if options.source not in ("auto", "long"):
             raise SeriesError(f"a JSON body is the long form, not {options.source}", "source=long or auto")
+        _no_source_fps(options, "long")
         return longform.read_json(text)
     table = read_csv(text, lambda header: COLUMNS.get(_source(options, header), every_column)(header))
     source = _source(options, table.header)
+    if source != "py-feat":
+        _no_source_fps(options, source)
     if source == "openface":
         return openface.read(table, options.min_confidence, options.face_id)
     if options.face_id is not None:
@@ -108,6 +111,13 @@ def _source(options: SeriesOptions, header: tuple[str, ...]) -> str:
 
 # The columns each tool's reader uses; the long form uses all three.
 COLUMNS: dict[str, ColumnChoice] = {"openface": openface.columns, "py-feat": pyfeat.columns}
+
+
+def _no_source_fps(options: SeriesOptions, source: str) -> None:
+    # OpenFace and the long form give times: a frame rate would change nothing but the key.
+    if options.source_fps is not None:
+        raise MotionError(f"source_fps applies to py-feat files, which number frames; this {source} series gives "
+                          "times", field="source_fps", value=options.source_fps, allowed="leave source_fps out")
 
 
 def detect(header: tuple[str, ...]) -> str:
