@@ -24,6 +24,7 @@ from app.forms import FormSpec, build_form_set, gorilla_csv, psychopy_csv
 from app.forms.csv_cells import cell, write_csv
 from app.forms.tables import answer_key_csv
 from app.grammar.emotions import emotion_catalogue
+from app.padding import unpadded
 from app.pipeline import image_key
 from app.stimuli import Tokens
 from tests.conftest import ROOT, TEST_SECRET
@@ -124,7 +125,7 @@ def test_the_zip_keeps_participants_files_apart(client: TestClient, key: dict) -
 
 
 def test_opaque_images_and_headers_say_nothing(client: TestClient, key: dict) -> None:
-    seen = set()
+    seen, lengths = set(), set()
     for item in key["items"][:40]:
         url = item["stimulus_url"]
         if url in seen:
@@ -134,7 +135,9 @@ def test_opaque_images_and_headers_say_nothing(client: TestClient, key: dict) ->
         assert r.status_code == 200
         _assert_says_nothing(" ".join(f"{k}: {v}" for k, v in r.headers.items()), key, f"{url} headers")
         assert r.headers["etag"].strip('"') != item["image_key"]
-        assert r.content == client.get(item["readable_url"]).content
+        assert unpadded(r.content, "png") == client.get(item["readable_url"]).content  # the face, padded
+        lengths.add(len(r.content))
+    assert len(seen) > 7 and len(lengths) == 1  # no Content-Length tells one face from another
 
 
 @pytest.mark.parametrize("intensity", [5, 25, 37, 50, 75, 90])
@@ -203,7 +206,7 @@ def test_tokens_survive_a_restart_with_the_same_secret(client: TestClient, key: 
                           timeout=300, check=True)
     url, status, content = json.loads(done.stdout.strip().splitlines()[-1])
     assert url == item["stimulus_url"] and status == 200
-    assert bytes.fromhex(content) == client.get(item["readable_url"]).content
+    assert unpadded(bytes.fromhex(content), "png") == client.get(item["readable_url"]).content
     other = subprocess.run([sys.executable, "-c", probe],
                            cwd=ROOT, env={**env, "FACESTIM_SECRET": "another-secret-" + "x" * 32},
                            capture_output=True, text=True, timeout=300, check=True)
