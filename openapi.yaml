@@ -3087,12 +3087,23 @@ components:
           title: Ruleset
         population:
           anyOf:
-          - pattern: "^[A-Za-z0-9][A-Za-z0-9_.:-]{0,63}$"
+          - maxLength: 512
+            minLength: 1
+            pattern: "^[A-Za-z0-9][A-Za-z0-9_.:,-]*$"
             type: string
           - type: "null"
           default: null
-          description: population (see /v1/populations)
+          description: "population, as /v1/faces takes it: a profile, an age curve or a mixture such as naw-18-25-female:50,hk-chinese-18-35:50 (see /v1/populations)"
           title: Population
+        age:
+          anyOf:
+          - maximum: 130
+            minimum: 0
+            type: integer
+          - type: "null"
+          default: null
+          description: "a year of age, for a population that is an age curve"
+          title: Age
         size:
           default: 512
           description: image size (pixels)

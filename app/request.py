@@ -76,9 +76,9 @@ class FaceRequest:
            population: str | None = None, size: int = 512, format: str = "svg",  # noqa: A002
            ruleset: str | None = None, **more: Any) -> FaceRequest:
         """A request from plain values, as forms and scripts name faces (keyword arguments of the
-        three parts: variant, blend, aus, asymmetry, stroke, background, line_width, padding, crop)."""
+        three parts: variant, blend, aus, asymmetry, age, stroke, background, line_width, padding, crop)."""
         expression = {k: more.pop(k) for k in ("variant", "blend", "aus") if k in more}
-        identity = {k: more.pop(k) for k in ("asymmetry",) if k in more}
+        identity = {k: more.pop(k) for k in ("asymmetry", "age") if k in more}
         return cls(IdentitySpec(seed, population, **identity),
                    ExpressionSpec(emotion, intensity, ruleset=ruleset, **expression),
                    RenderOptions(size, **more), format)

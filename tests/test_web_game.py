@@ -72,6 +72,19 @@ def test_the_answer_token_opens_to_the_face_behind_the_stimulus(client) -> None:
     assert client.get(readable).content == unpadded(client.get(r["stimulus"]).content, "png")
 
 
+@pytest.mark.parametrize(("body", "population"), [
+    ({"population": "naw-18-25-female:50,hk-chinese-18-35:50"},
+     "hk-chinese-18-35-female:1,hk-chinese-18-35-male:1,naw-18-25-female:2"),  # canonical: profiles, least shares
+    ({"population": "3dfn-female", "age": 9}, "3dfn-9-female"),
+    ({"population": "kenyan-18-30"}, "kenyan-18-30"),
+])
+def test_a_game_draws_any_population_the_faces_do(client, body: dict, population: str) -> None:
+    """Mixtures and age curves, as /v1/faces takes them: the faces of the game are of that population."""
+    for r in _rounds(client, rounds=3, seed="pop", **body)["rounds"]:
+        query = Tokens(TEST_SECRET.encode()).open("answer", r["answer_token"])
+        assert face_from_query(query).identity.population == population, query
+
+
 def test_synonyms_are_accepted_as_choices(client) -> None:
     game = _rounds(client, rounds=7, seed=11)
     token = next(r["answer_token"] for r in game["rounds"] if _truth(client, r["answer_token"])["emotion"] == "anger")
@@ -154,6 +167,11 @@ def test_study_stimulus_tokens_do_not_open_as_answers(client) -> None:
     ("/v1/game/rounds", {"seed": "tab\there"}, 422, "body"),
     ("/v1/game/rounds", {"ruleset": "nope"}, 422, "ruleset"),
     ("/v1/game/rounds", {"population": "martians"}, 422, "population"),
+    ("/v1/game/rounds", {"population": "naw-18-25-female:50,naw-18-25-female:50"}, 422, "population"),
+    ("/v1/game/rounds", {"population": "naw-18-25;drop"}, 422, "population"),
+    ("/v1/game/rounds", {"age": 30}, 422, "age"),
+    ("/v1/game/rounds", {"population": "3dfn-female", "age": 99}, 422, "age"),
+    ("/v1/game/rounds", {"population": "3dfn-female", "age": "9"}, 422, "age"),
     ("/v1/game/rounds", {"size": 4096}, 422, "size"),
     ("/v1/game/rounds", {"colour": "red"}, 422, "colour"),
     ("/v1/game/rounds", "not json", 400, "body"),

@@ -49,6 +49,9 @@ SIZE_RANGE = (128, 1024)
 GAME_ALGORITHM = "facestim.game/2"  # in the keyed seed: a change to how rounds are drawn changes games
 _SEED_TEXT = re.compile(r"^[\x20-\x7e]{1,64}$")  # printable ASCII: a seed is typed and shown back
 _ID = r"^[A-Za-z0-9][A-Za-z0-9_.:-]{0,63}$"
+# What /v1/faces takes as a population (ids, weights, commas); the face builder judges the rest.
+MAX_POPULATION_CHARS = 512
+_POPULATION = r"^[A-Za-z0-9][A-Za-z0-9_.:,-]*$"
 NO_STORE = "no-store"
 
 
@@ -88,7 +91,10 @@ class RoundsRequest(BaseModel):
         None, description="replays a game: the same seed and settings give the same rounds on this service "
         "(an integer 0..2^63-1 or 1-64 printable ASCII characters); left out, a new game")
     ruleset: str | None = Field(None, pattern=_ID, description="rule set (see /v1/rulesets)")
-    population: str | None = Field(None, pattern=_ID, description="population (see /v1/populations)")
+    population: str | None = Field(None, min_length=1, max_length=MAX_POPULATION_CHARS, pattern=_POPULATION,
+                                   description="population, as /v1/faces takes it: a profile, an age curve or a "
+                                   "mixture such as naw-18-25-female:50,hk-chinese-18-35:50 (see /v1/populations)")
+    age: int | None = Field(None, ge=0, le=130, description="a year of age, for a population that is an age curve")
     size: int = Field(512, ge=SIZE_RANGE[0], le=SIZE_RANGE[1], description="image size (pixels)")
 
     @model_validator(mode="after")
@@ -172,6 +178,8 @@ class Game:
             params["ruleset"] = request.ruleset
         if request.population is not None:
             params["population"] = request.population
+        if request.age is not None:
+            params["age"] = request.age
         try:
             return self.face_of(params)
         except InputError as exc:  # an unknown rule set or population: the body's fault, named as such
