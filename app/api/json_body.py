@@ -11,6 +11,7 @@ The media type is checked before any route runs (app.api.limits: a 415).
 from __future__ import annotations
 
 import json
+from collections import deque
 from functools import cache
 from typing import Any, TypeVar
 
@@ -62,28 +63,36 @@ class _Pairs(dict):
     repeated: str | None = None
 
 
-def _pairs(items: list[tuple[str, Any]]) -> _Pairs:
-    out = _Pairs(items)
-    if len(out) != len(items):
-        seen: set[str] = set()
-        out.repeated = next(k for k, _ in items if k in seen or seen.add(k))  # type: ignore[func-returns-value]
-    return out
-
-
 def duplicate_key(raw: bytes) -> tuple[str, str] | None:
     """(the path of the object, the key) of the first key given twice in one object of a body
-    pydantic has read as JSON; None when every object's keys are unique."""
+    pydantic has read as JSON; None when every object's keys are unique.
+
+    Parsing counts the repeats as it goes; only a body that has one is walked for its path (a
+    walk of every node would cost seconds for an analysis of tens of thousands of rows)."""
+    repeats = 0
+
+    def pairs(items: list[tuple[str, Any]]) -> _Pairs:
+        nonlocal repeats
+        out = _Pairs(items)
+        if len(out) != len(items):
+            seen: set[str] = set()
+            out.repeated = next(k for k, _ in items if k in seen or seen.add(k))  # type: ignore[func-returns-value]
+            repeats += 1
+        return out
+
     try:
-        doc = json.loads(raw, object_pairs_hook=_pairs, parse_int=str, parse_float=str, parse_constant=str)
+        doc = json.loads(raw, object_pairs_hook=pairs, parse_int=str, parse_float=str, parse_constant=str)
     except (ValueError, RecursionError):  # read by pydantic, which is the judge of what is JSON
         return None
-    stack: list[tuple[str, Any]] = [("", doc)]
-    while stack:
-        path, node = stack.pop(0)
+    if not repeats:
+        return None
+    queue: deque[tuple[str, Any]] = deque([("", doc)])
+    while queue:
+        path, node = queue.popleft()
         if isinstance(node, _Pairs):
             if node.repeated is not None:
                 return (f"{path}.{node.repeated}" if path else node.repeated), node.repeated
-            stack += [(f"{path}.{k}" if path else k, v) for k, v in node.items()]
+            queue.extend((f"{path}.{k}" if path else k, v) for k, v in node.items())
         elif isinstance(node, list):
-            stack += [(f"{path}.{i}" if path else str(i), v) for i, v in enumerate(node)]
+            queue.extend((f"{path}.{i}" if path else str(i), v) for i, v in enumerate(node))
     return None
