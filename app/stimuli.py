@@ -71,10 +71,11 @@ def _b64decode(text: str) -> bytes:
         raise InvalidToken() from None
 
 
-def _pad(data: bytes) -> bytes:
+def _pad(data: bytes, length: int = 0) -> bytes:
     # Queries are percent-encoded ASCII and never hold NUL, so NUL padding is unambiguous.
     if b"\x00" in data:
         raise ValueError("a sealed query must not contain NUL bytes")
+    data += b"\x00" * max(0, length - len(data))
     return data + b"\x00" * (-len(data) % PAD_BYTES or (PAD_BYTES if not data else 0))
 
 
@@ -87,9 +88,11 @@ class Tokens:
         self._cipher = AESSIV(_derive(secret, b"facestim aes-siv", 64))
         self._etag_key = _derive(secret, b"facestim etag", 32)
 
-    def seal(self, kind: str, query: str) -> str:
-        """The token of a canonical query for one kind of use."""
-        return _b64encode(self._cipher.encrypt(_pad(query.encode("ascii")), [_ad(kind)]))
+    def seal(self, kind: str, query: str, length: int = 0) -> str:
+        """The token of a canonical query for one kind of use, its query padded to at least `length`
+        bytes: faces shown together are sealed at their longest query's length, so that no token is
+        longer for the longer name of an emotion (a query that crosses a PAD_BYTES boundary would)."""
+        return _b64encode(self._cipher.encrypt(_pad(query.encode("ascii"), length), [_ad(kind)]))
 
     def open(self, kind: str, token: str) -> str:
         """The canonical query a token was sealed from; InvalidToken for anything else."""

@@ -99,3 +99,11 @@ def test_unreadable_secret_file_names_it(tmp_path: Path) -> None:
     (tmp_path / "secret").write_bytes(b"tiny")
     with pytest.raises(SecretError, match="secret"):
         load_secret(None, tmp_path)
+
+
+@given(short=st.text("abcdefgh=&", min_size=1, max_size=600), long=st.text("abcdefgh=&", min_size=1, max_size=600))
+def test_queries_sealed_at_one_length_have_tokens_of_one_length(short: str, long: str) -> None:
+    tokens = Tokens(SECRET)
+    width = max(len(short), len(long))
+    sealed = [tokens.seal("answer", q, width) for q in (short, long)]
+    assert len(sealed[0]) == len(sealed[1]) and [tokens.open("answer", t) for t in sealed] == [short, long]

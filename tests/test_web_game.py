@@ -85,6 +85,16 @@ def test_a_game_draws_any_population_the_faces_do(client, body: dict, population
         assert face_from_query(query).identity.population == population, query
 
 
+@pytest.mark.parametrize("population", ["hk-chinese-18-35:1,kenyan-18-30:2,african-american-18-30:3",
+                                        "hk-chinese-18-35:1,iranian-adult:2,african-american-18-30:3"])
+def test_a_long_population_gives_every_round_one_token_length(client, population: str) -> None:
+    """These mixtures put a round's query just past a token's padding for the longer emotion names
+    only: each round is sealed at the game's longest query, so no length tells the emotions apart."""
+    rounds = _rounds(client, rounds=40, seed="x", population=population)["rounds"]
+    assert len({len(r["stimulus"]) for r in rounds}) == 1 and len({len(r["answer_token"]) for r in rounds}) == 1
+    assert len({_truth(client, r["answer_token"])["emotion"] for r in rounds}) == 7
+
+
 def test_synonyms_are_accepted_as_choices(client) -> None:
     game = _rounds(client, rounds=7, seed=11)
     token = next(r["answer_token"] for r in game["rounds"] if _truth(client, r["answer_token"])["emotion"] == "anger")

@@ -139,9 +139,10 @@ class Service:
 
     # -- opaque stimuli --------------------------------------------------------------------
 
-    def stimulus_path(self, request: FaceRequest) -> str:
-        """The opaque URL path of a face: /v1/stimuli/<token>.<png|svg>."""
-        return f"/v1/stimuli/{self.tokens.seal('stimulus', request.query_string())}.{request.format}"
+    def stimulus_path(self, request: FaceRequest, length: int = 0) -> str:
+        """The opaque URL path of a face: /v1/stimuli/<token>.<png|svg> (its query sealed at
+        `length` bytes or more: see Tokens.seal)."""
+        return f"/v1/stimuli/{self.tokens.seal('stimulus', request.query_string(), length)}.{request.format}"
 
     def stimulus(self, token: str, suffix: str) -> Body:
         """The face a stimulus token names, with an ETag keyed by the secret."""

@@ -167,7 +167,7 @@ def _json(doc: dict[str, Any]) -> Response:
 class Game:
     """The two routes' work, given the token sealer and the function that builds face queries."""
 
-    def __init__(self, tokens: Tokens, face_of: FaceOf, stimulus_path: Callable[[Any], str],
+    def __init__(self, tokens: Tokens, face_of: FaceOf, stimulus_path: Callable[[Any, int], str],
                  new_seed: Callable[[], str]) -> None:
         self.tokens, self.face_of, self.stimulus_path, self.new_seed = tokens, face_of, stimulus_path, new_seed
 
@@ -187,11 +187,13 @@ class Game:
 
     def rounds(self, request: RoundsRequest) -> dict[str, Any]:
         seed = self.new_seed() if request.seed is None else str(request.seed)
-        out = []
-        for k, r in enumerate(draw_rounds(request, self.tokens.etag, seed), start=1):
-            query = self._face(request, r)
-            out.append({"round": k, "stimulus": self.stimulus_path(query),
-                        "answer_token": self.tokens.seal("answer", query.query_string())})
+        faces = [self._face(request, r) for r in draw_rounds(request, self.tokens.etag, seed)]
+        # One sealed length for every round: a long population could push only the rounds with the
+        # longer emotion names past a token's padding, and their token length would name them.
+        width = max(len(face.query_string()) for face in faces)
+        out = [{"round": k, "stimulus": self.stimulus_path(face, width),
+                "answer_token": self.tokens.seal("answer", face.query_string(), width)}
+               for k, face in enumerate(faces, start=1)]
         return {"seed": seed, "choices": list(ANSWER_CHOICES), "rounds": out}
 
     def answer(self, request: AnswerRequest, face_from_query: Callable[[str], Any]) -> dict[str, Any]:
