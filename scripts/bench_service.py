@@ -26,12 +26,15 @@ FaceRequest, a new seed each time), and GET /v1/faces.svg over one connection to
 With --runs N the whole sequence runs N times and two last tables give each value's range.
 
 --baseline DIR names a checkout of an earlier version (`git worktree add DIR <commit>`, with
-its own `.venv` if its dependencies differ): each run then also starts that version with one
-worker right after this one and measures its ceiling, cold SVG and cold PNG rows, so that the
-ratios this version / baseline come from the same run, not from numbers taken on another day.
+its own `.venv` if its dependencies differ): each run then also starts that version and this one
+side by side, one worker each, and measures their ceiling, cold SVG and cold PNG rows in
+alternating slices (this, baseline, baseline, this, ...: --slices per version, each half
+--duration long), so that the ratios this version / baseline come from the same minutes, not
+from numbers taken on another day, nor minutes apart on a machine whose speed drifts.
 
 Traffic goes to the loopback address only. Every measurement lasts --duration seconds (plus
-a discarded second of warm-up per row), so a run takes about 20 x duration + 40 s.
+a discarded second of warm-up per row), so a run takes about 20 x duration + 40 s (with
+--baseline, 3 x --slices x duration + 20 s more).
 """
 
 from __future__ import annotations
@@ -283,12 +286,52 @@ def range_tables(runs: list[tuple[list[Result], list[tuple[str, float, float, fl
 BASELINE_SCENARIOS = ("ceiling", "cold svg", "cold png")
 
 
+def _slices_rate(client: str, base: str, script: Path | None, scenario: str, seconds: float,
+                 connections: int, seed_base: int) -> tuple[int, float]:
+    stats = measure(client, base, script, scenario, "", seconds, connections, seed_base)
+    if stats["errors"]:
+        raise RuntimeError(f"{scenario} at {base}: {stats['errors']} errors")
+    return stats["requests"], stats["seconds"]
+
+
+def paired(client: str, seconds: float, slices: int, connections: int, script: Path | None, run: int,
+           baseline: Path) -> tuple[list[Result], list[Result]]:
+    """(this version, the baseline): one worker each, both running, each request kind measured in
+    alternating slices (A B B A A B ...), each version's rate its requests over its seconds."""
+    ports = free_port(), free_port()
+    servers = [start(1, ports[0])]
+    try:
+        servers.append(start(1, ports[1], baseline))
+        bases = [f"http://127.0.0.1:{port}" for port in ports]
+        for base in bases:
+            warm(base, 1)
+        half = max(1.0, seconds / 2)
+        out: tuple[list[Result], list[Result]] = ([], [])
+        for n, scenario in enumerate(BASELINE_SCENARIOS):
+            seeds = (run * 100 + 50 + n) * 10**10
+            for side, base in enumerate(bases):  # a discarded second each, on seeds of its own
+                measure(client, base, script, scenario, "", 1, connections, seeds + (5 + side) * 10**9)
+            totals = [[0, 0.0], [0, 0.0]]
+            for k in range(2 * slices):
+                side = (k + 1) // 2 % 2  # 0 1 1 0 0 1 1 0 ...
+                done, took = _slices_rate(client, bases[side], script, scenario, half, connections,
+                                          seeds + k * 10**8)
+                totals[side][0] += done
+                totals[side][1] += took
+            for side in (0, 1):
+                out[side].append(Result(scenario, 1, totals[side][0] / totals[side][1], 0.0, 0.0, 0))
+        return out
+    finally:
+        for server in servers:
+            server.terminate()
+            server.wait(timeout=30)
+
+
 def baseline_table(ours: list[Result], theirs: list[Result]) -> str:
-    one = {r.scenario: r.rate for r in ours if r.workers == 1}
     lines = ["| request, 1 worker | this version, req/s | baseline, req/s | this / baseline |",
              "|---|---:|---:|---:|"]
-    for r in theirs:
-        lines.append(f"| {r.scenario} | {one[r.scenario]:,.0f} | {r.rate:,.0f} | {one[r.scenario] / r.rate:.2f}x |")
+    for a, b in zip(ours, theirs):
+        lines.append(f"| {a.scenario} | {a.rate:,.0f} | {b.rate:,.0f} | {a.rate / b.rate:.2f}x |")
     return "\n".join(lines)
 
 
@@ -297,7 +340,7 @@ def baseline_ranges(pairs: list[tuple[list[Result], list[Result]]]) -> str:
              "| request, 1 worker | this version, req/s | baseline, req/s | this / baseline |",
              "|---|---:|---:|---:|"]
     for scenario in BASELINE_SCENARIOS:
-        ours = [next(r.rate for r in o if r.workers == 1 and r.scenario == scenario) for o, _ in pairs]
+        ours = [next(r.rate for r in o if r.scenario == scenario) for o, _ in pairs]
         theirs = [next(r.rate for r in t if r.scenario == scenario) for _, t in pairs]
         lines.append(f"| {scenario} | {_span(ours)} | {_span(theirs)} | "
                      f"{_span([a / b for a, b in zip(ours, theirs)], '{:.2f}', 'x')} |")
@@ -315,11 +358,13 @@ def main() -> int:
     p.add_argument("--scratch", type=Path, default=DEFAULT_SCRATCH, help="where npm installs DiceBear")
     p.add_argument("--baseline", type=Path, default=None,
                    help="a checkout of an earlier version to measure with 1 worker in the same runs")
+    p.add_argument("--slices", type=int, default=4,
+                   help="with --baseline: alternating slices per version and request (each half --duration)")
     args = p.parse_args()
     if args.baseline is not None and not (args.baseline / "app" / "__main__.py").exists():
         p.error(f"--baseline {args.baseline}: not a checkout of this project (no app/__main__.py)")
-    if args.baseline is not None and "1" not in args.workers.split(","):
-        p.error("--baseline compares one worker: --workers must include 1")
+    if args.slices < 1:
+        p.error("--slices must be at least 1")
     client = args.client if args.client != "auto" else ("wrk" if shutil.which("wrk") else "python")
     runs = []
     pairs: list[tuple[list[Result], list[Result]]] = []
@@ -341,11 +386,11 @@ def main() -> int:
             print(latency_table(rows, peer is not None))
             print(flush=True)
             if args.baseline is not None:
-                theirs = bench(1, client, args.duration, args.connections, script, run, args.baseline.resolve(),
-                               BASELINE_SCENARIOS)
-                pairs.append((results, theirs))
-                print(f"baseline {args.baseline}\n")
-                print(baseline_table(results, theirs))
+                pair = paired(client, args.duration, args.slices, args.connections, script, run,
+                              args.baseline.resolve())
+                pairs.append(pair)
+                print(f"baseline {args.baseline}, {args.slices} alternating slices per version\n")
+                print(baseline_table(*pair))
                 print(flush=True)
     if args.runs > 1:
         print(range_tables(runs, not args.no_dicebear))
