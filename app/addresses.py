@@ -20,7 +20,7 @@ from urllib.parse import urlsplit
 
 from app.forms.design import FormItem
 from app.request import FaceRequest
-from app.stimuli import Tokens
+from app.stimuli import STIMULUS_KINDS, Tokens
 
 STIMULUS_NAME_CHARS = 24  # 96 bits of a keyed digest: unique within any bundle, short enough for any file system
 
@@ -52,7 +52,7 @@ class OpaqueAddresses:
 
     def url(self, item: FormItem, fmt: str) -> str:
         face = face_of(item, fmt)
-        return f"{self.root}/v1/stimuli/{self.tokens.seal('stimulus', face.query_string())}.{fmt}"
+        return f"{self.root}/v1/stimuli/{self.tokens.seal(STIMULUS_KINDS[fmt], face.query_string())}.{fmt}"
 
     def file(self, item: FormItem, fmt: str) -> str:
         return f"images/{fmt}/{self.tokens.etag(_key(item, fmt))[:STIMULUS_NAME_CHARS]}.{fmt}"

@@ -16,9 +16,12 @@ form. So the participant-facing side addresses a face by a token:
 * Not invertible without the secret, and blind to lengths: the plaintext is padded to a
   multiple of PAD_BYTES, so every face whose canonical query is shorter than that (every
   face of a form set, whatever its emotion or intensity) has a token of the same length.
-* Bound to a kind: a token sealed for one purpose ("stimulus", the image routes; "answer",
-  a game's answer check) does not open as another, so a study's stimulus tokens cannot be
-  fed to an answer-checking route.
+* Bound to a kind: a token sealed for one purpose ("stimulus.png" and "stimulus.svg", the
+  image route in that format; "answer", a game's answer check) does not open as another, so a
+  study's stimulus tokens cannot be fed to an answer-checking route, and a PNG stimulus does
+  not open as SVG, whose markup is readable (its paths alone tell most emotions apart).
+  Stimulus tokens sealed before the format was bound (associated data "facestim/token/1:
+  stimulus") still open, as PNG only: the format participants are shown by default.
 
 Keys are derived from the server secret with HKDF-SHA256, one per use (the cipher, and the
 ETags of opaque responses, which must not be the public canonical key either). The library
@@ -40,10 +43,13 @@ from cryptography.hazmat.primitives.kdf.hkdf import HKDF
 from app.errors import InputError
 
 PAD_BYTES = 256
-KINDS = ("stimulus", "answer")
+STIMULUS_KINDS = {"png": "stimulus.png", "svg": "stimulus.svg"}
+KINDS = (*STIMULUS_KINDS.values(), "answer")
 MAX_TOKEN_CHARS = 4096  # a query of at most 2 kB sealed and encoded, with room to spare
 MIN_SECRET_BYTES = 32
-_AD_PREFIX = b"facestim/token/1:"
+_AD_PREFIX = b"facestim/token/2:"
+# Tokens of the first scheme, where the kind did not name a format: what each still opens as.
+_LEGACY = {"stimulus.png": b"facestim/token/1:stimulus", "answer": b"facestim/token/1:answer"}
 
 
 class InvalidToken(InputError):
@@ -99,11 +105,15 @@ class Tokens:
         data = _b64decode(token)
         if len(data) < 16 + PAD_BYTES or (len(data) - 16) % PAD_BYTES:
             raise InvalidToken()
-        try:
-            plain = self._cipher.decrypt(data, [_ad(kind)])
-        except InvalidTag:
-            raise InvalidToken() from None
-        return plain.rstrip(b"\x00").decode("ascii")
+        for ad in (_ad(kind), _LEGACY.get(kind)):
+            if ad is None:
+                break
+            try:
+                plain = self._cipher.decrypt(data, [ad])
+            except InvalidTag:
+                continue
+            return plain.rstrip(b"\x00").decode("ascii")
+        raise InvalidToken()
 
     def etag(self, key: str) -> str:
         """An ETag for an opaque response: keyed with the secret, so it cannot be inverted

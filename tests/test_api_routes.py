@@ -304,6 +304,20 @@ def test_tampered_stimulus_is_a_404_problem(app, client: TestClient, mangle) -> 
     assert r.status_code in (400, 404) and r.headers["content-type"] == "application/problem+json"
 
 
+@pytest.mark.parametrize(("sealed", "asked"), [("png", "svg"), ("svg", "png")])
+def test_a_stimulus_opens_only_in_the_format_it_was_sealed_for(app, client: TestClient, sealed: str,
+                                                                asked: str) -> None:
+    """An SVG's markup is readable (its paths alone sort most emotions apart): a participant who
+    changes a PNG stimulus's suffix gets a 404, not the face's SVG."""
+    from app.api.face_params import parse_face as face_from_query
+
+    path = app.state.service.stimulus_path(face_from_query("emotion=happiness&seed=3", sealed))
+    assert client.get(path).status_code == 200
+    swapped = client.get(path.rsplit(".", 1)[0] + "." + asked)
+    assert swapped.status_code == 404 and swapped.headers["content-type"] == "application/problem+json"
+    assert "happiness" not in swapped.text and "<svg" not in swapped.text
+
+
 @pytest.mark.parametrize(("mangle", "said"), [
     (lambda p: p.replace(".png", ""), "has no suffix"),
     (lambda p: p.replace(".png", ".gif"), "not .gif"),

@@ -24,51 +24,79 @@ def tokens() -> Tokens:
 
 
 def test_round_trip_and_determinism(tokens: Tokens) -> None:
-    token = tokens.seal("stimulus", QUERY)
-    assert token == tokens.seal("stimulus", QUERY) == Tokens(SECRET).seal("stimulus", QUERY)
-    assert tokens.open("stimulus", token) == QUERY
+    token = tokens.seal("stimulus.png", QUERY)
+    assert token == tokens.seal("stimulus.png", QUERY) == Tokens(SECRET).seal("stimulus.png", QUERY)
+    assert tokens.open("stimulus.png", token) == QUERY
 
 
 @pytest.mark.parametrize("word", ["fear", "75", "seed", "emotion", "intensity"])
 def test_tokens_say_nothing_readable(tokens: Tokens, word: str) -> None:
-    assert word not in tokens.seal("stimulus", QUERY)
-    assert word not in base64.urlsafe_b64decode(tokens.seal("stimulus", QUERY) + "==").decode("latin-1")
+    assert word not in tokens.seal("stimulus.png", QUERY)
+    assert word not in base64.urlsafe_b64decode(tokens.seal("stimulus.png", QUERY) + "==").decode("latin-1")
 
 
 def test_equal_lengths_whatever_the_answer(tokens: Tokens) -> None:
     queries = [f"emotion={e}&intensity={i}&seed=7" for e in ("fear", "happiness", "neutral") for i in (0, 5, 100)]
-    assert len({len(tokens.seal("stimulus", q)) for q in queries}) == 1
+    assert len({len(tokens.seal("stimulus.png", q)) for q in queries}) == 1
 
 
 def test_another_secret_or_kind_does_not_open(tokens: Tokens) -> None:
-    token = tokens.seal("stimulus", QUERY)
+    token = tokens.seal("stimulus.png", QUERY)
     with pytest.raises(InvalidToken):
-        Tokens(b"t" * 32).open("stimulus", token)
+        Tokens(b"t" * 32).open("stimulus.png", token)
     with pytest.raises(InvalidToken):
         tokens.open("answer", token)
+
+
+@pytest.mark.parametrize(("sealed", "opened"), [("stimulus.png", "stimulus.svg"), ("stimulus.svg", "stimulus.png"),
+                                              ("stimulus.png", "answer"), ("answer", "stimulus.png")])
+def test_a_token_opens_only_as_its_own_kind_and_format(tokens: Tokens, sealed: str, opened: str) -> None:
+    # An SVG's markup is readable (its paths tell emotions apart): a PNG's token must not open as SVG.
+    with pytest.raises(InvalidToken):
+        tokens.open(opened, tokens.seal(sealed, QUERY))
+
+
+def _legacy(kind: str, query: str) -> str:
+    """A token of the first scheme (its kind named no format), sealed as it was sealed."""
+    from cryptography.hazmat.primitives.ciphers.aead import AESSIV
+
+    from app.stimuli import _derive, _pad
+
+    cipher = AESSIV(_derive(SECRET, b"facestim aes-siv", 64))
+    raw = cipher.encrypt(_pad(query.encode()), [b"facestim/token/1:" + kind.encode()])
+    return base64.urlsafe_b64encode(raw).rstrip(b"=").decode()
+
+
+def test_tokens_of_the_first_scheme_open_as_png_only(tokens: Tokens) -> None:
+    old = _legacy("stimulus", QUERY)
+    assert tokens.open("stimulus.png", old) == QUERY
+    with pytest.raises(InvalidToken):
+        tokens.open("stimulus.svg", old)
+    assert tokens.open("answer", _legacy("answer", QUERY)) == QUERY
+    assert tokens.seal("stimulus.png", QUERY) != old
 
 
 @given(st.integers(min_value=0, max_value=300), st.integers(min_value=0, max_value=255))
 def test_any_tampered_byte_is_refused(position: int, value: int) -> None:
     tokens = Tokens(SECRET)
-    raw = bytearray(base64.urlsafe_b64decode(tokens.seal("stimulus", QUERY) + "=="))
+    raw = bytearray(base64.urlsafe_b64decode(tokens.seal("stimulus.png", QUERY) + "=="))
     position %= len(raw)
     if raw[position] == value:
         return
     raw[position] = value
     forged = base64.urlsafe_b64encode(bytes(raw)).rstrip(b"=").decode()
     with pytest.raises(InvalidToken):
-        tokens.open("stimulus", forged)
+        tokens.open("stimulus.png", forged)
 
 
 @pytest.mark.parametrize("token", ["", "x", "!!!!", "a" * 5000, "é" * 10, "AAAA" * 68])
 def test_malformed_tokens(tokens: Tokens, token: str) -> None:
     with pytest.raises(InvalidToken):
-        tokens.open("stimulus", token)
+        tokens.open("stimulus.png", token)
 
 
 def test_long_queries_take_the_next_bucket(tokens: Tokens) -> None:
-    short, long = tokens.seal("stimulus", "a" * 10), tokens.seal("stimulus", "a" * (PAD_BYTES + 1))
+    short, long = tokens.seal("stimulus.png", "a" * 10), tokens.seal("stimulus.png", "a" * (PAD_BYTES + 1))
     assert len(long) > len(short)
 
 

@@ -18,6 +18,9 @@ from app.web.game import MAX_ROUNDS, IntensityRange, RoundsRequest, draw_rounds
 from tests.conftest import TEST_SECRET
 
 LEAKS = re.compile("|".join([*ANSWER_CHOICES, "intensity", "emotion", "seed", "happy", "angry", "sad"]), re.IGNORECASE)
+# In a token (random base64url), a word of three or four letters turns up by chance (about one
+# game in seven holds "sad" somewhere, case ignored): the words sought there have five or more.
+TOKEN_LEAKS = re.compile("|".join(w for w in LEAKS.pattern.split("|") if len(w) >= 5), re.IGNORECASE)
 KEYED = Tokens(TEST_SECRET.encode()).etag
 
 
@@ -42,7 +45,7 @@ def test_a_game_names_no_answer(client) -> None:
     assert [r["round"] for r in game["rounds"]] == list(range(1, 15))
     for r in game["rounds"]:
         assert re.fullmatch(r"/v1/stimuli/[A-Za-z0-9_-]+\.png", r["stimulus"])
-        assert not LEAKS.search(r["stimulus"]) and not LEAKS.search(r["answer_token"])
+        assert not TOKEN_LEAKS.search(r["stimulus"]) and not TOKEN_LEAKS.search(r["answer_token"])
         image = client.get(r["stimulus"])
         assert image.status_code == 200 and image.headers["content-type"] == "image/png"
         assert image.content[:8] == b"\x89PNG\r\n\x1a\n"

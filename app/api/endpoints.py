@@ -44,11 +44,11 @@ from app.padding import PADDING_SCHEME, padded
 from app.model_docs import DOCUMENTS
 from app.motion.schedule import transition_list_time
 from app.request import FaceRequest, TransitionRequest
-from app.stimuli import InvalidToken, Tokens
+from app.stimuli import STIMULUS_KINDS, InvalidToken, Tokens
 from app.versions import content_key, versions
 
 TRANSITION_FORMAT = "facestim.transition/1"
-STIMULUS_FORMATS = ("png", "svg")
+STIMULUS_FORMATS = tuple(STIMULUS_KINDS)  # png, svg
 MAX_SHOWN_SUFFIX = 8  # a longer "suffix" is more likely part of a token than a format
 FORM_ITEM_BYTES = 2048  # what one item of a cached form set holds in memory (measured: 1.7-1.8 kB)
 RETRY_AFTER_S = 5
@@ -142,14 +142,16 @@ class Service:
     def stimulus_path(self, request: FaceRequest, length: int = 0) -> str:
         """The opaque URL path of a face: /v1/stimuli/<token>.<png|svg> (its query sealed at
         `length` bytes or more: see Tokens.seal)."""
-        return f"/v1/stimuli/{self.tokens.seal('stimulus', request.query_string(), length)}.{request.format}"
+        token = self.tokens.seal(STIMULUS_KINDS[request.format], request.query_string(), length)
+        return f"/v1/stimuli/{token}.{request.format}"
 
     def stimulus(self, token: str, suffix: str) -> Body:
         """The face a stimulus token names, with an ETag keyed by the secret."""
         if suffix not in STIMULUS_FORMATS:
             shown = f", not .{suffix}" if suffix.isalnum() and len(suffix) <= MAX_SHOWN_SUFFIX else ""
             raise InvalidToken(f"stimuli are .png or .svg{shown}")
-        request = parse_face(self.tokens.open("stimulus", token), suffix)
+        # The token names its format: a PNG's token does not open as the (readable) SVG.
+        request = parse_face(self.tokens.open(STIMULUS_KINDS[suffix], token), suffix)
         body = self.face(request)
         # Padded to a length the face does not choose (app.padding); the scheme is in the ETag, so
         # a new scheme's bytes are never confirmed by an old ETag.
