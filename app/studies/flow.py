@@ -11,11 +11,13 @@ function the exports and `/v1/analysis` use, so positions and item ids agree wit
 
 from __future__ import annotations
 
+import secrets
 import threading
 from collections.abc import Callable
 from typing import Any
 
 from app.forms import ConstraintError, FormItem, FormSet, FormSpec, build_form_set, spec_key
+from app.forms.spec import SEED_MAX
 from app.studies.errors import InvalidAnswer, ModelChanged, SessionExpired, WrongStage
 from app.studies.model import DONT_KNOW, TIMEOUT, ItemAnswer, StudySettings
 from app.studies.store import Answer, Session
@@ -55,6 +57,21 @@ class Forms:
 
     def stimulus_url(self, item: FormItem) -> str:
         return self._stimulus_url(dict(item.params))
+
+
+def with_private_seed(settings: StudySettings) -> StudySettings:
+    """The study's settings, with a random `randomization_seed` where its spec gives none.
+
+    The public form routes compute any spec's faces and answer key: a study on a guessable spec
+    (the default seed, 0) would let a participant draw its very faces and match them to the
+    images shown. A seed drawn here, kept with the study's settings (its admin sees it, so the
+    form set can be rebuilt from them), is known to no one else. A seed the researcher gives
+    is used as it is: it is then theirs to keep private.
+    """
+    if "randomization_seed" in settings.spec.model_fields_set:
+        return settings
+    spec = settings.spec.model_copy(update={"randomization_seed": secrets.randbelow(SEED_MAX + 1)})
+    return settings.model_copy(update={"spec": spec})
 
 
 def same_model(drawn_by: dict[str, Any] | None, service: dict[str, Any]) -> None:

@@ -179,7 +179,7 @@ def studies_router(config: Settings, stimulus_url: Callable[[dict], str],
     @router.post("/v1/studies", include_in_schema=False)
     async def create(request: Request) -> Response:
         _no_query(request)
-        settings = await _body(request, StudySettings)
+        settings = flow.with_private_seed(await _body(request, StudySettings))
 
         def run() -> dict[str, Any]:
             form_set = forms.form_set(settings.spec)  # an unsatisfiable design is refused before storing

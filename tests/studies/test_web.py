@@ -12,6 +12,7 @@ from sqlalchemy import create_engine, text
 
 from app import versions
 from app.forms import ANSWER_CHOICES, EMOTIONS
+from app.padding import unpadded
 from app.studies.database import database_url as sqlalchemy_url
 from tests.studies.flows import SMALL_SPEC, answer, bearer, create, demographics, export_rows, start, state
 
@@ -420,3 +421,54 @@ def test_a_study_made_before_studies_kept_their_model_is_served_as_before(client
     summary = client.get(f"/v1/studies/{study['id']}/summary", headers=bearer(study["admin_token"])).json()
     assert summary["model"]["study"] is None and summary["model"]["same"] is None
     assert [(r["facestim_version"], r["model_key"]) for r in export_rows(client, study)] == [("", "")]
+
+
+def _shown(client, study: dict) -> list[str]:
+    """The stimulus URL of every item one participant is shown, in order."""
+    sid = study["id"]
+    token, current = start(client, sid)
+    urls = []
+    while current["stage"] == "items":
+        urls.append(current["item"]["stimulus"])
+        current = answer(client, sid, token, current["item"]["position"], "neutral").json()
+    return urls
+
+
+def _public_key(client, spec: dict) -> list[dict]:
+    r = client.post("/v1/forms?format=answer-key", json=spec)
+    assert r.status_code == 200, r.text
+    return r.json()["items"]
+
+
+def _tokens(urls: list[str]) -> set[str]:
+    return {u.rsplit("/", 1)[1] for u in urls}
+
+
+def test_a_study_on_a_guessable_spec_shows_faces_no_public_route_recomputes(client) -> None:
+    """The public form routes compute any spec's faces and answer key. A participant who guesses a
+    study's spec (here, with no randomization_seed) must not find the study's images there: not
+    their tokens, nor the faces themselves (same bytes). The researcher's summary holds the seed
+    the study drew, from which the same public routes rebuild its form set exactly."""
+    spec = {**SMALL_SPEC, "identity": "item", "versions": 1}
+    study = create(client, spec=spec, demographics={"age": False, "sex": False})
+    shown = _shown(client, study)
+    guessed = _public_key(client, spec)
+    assert not _tokens(shown) & _tokens([row["stimulus_url"] for row in guessed])
+    faces = {client.get(row["readable_url"]).content for row in guessed}
+    assert not {unpadded(client.get(u).content, "png") for u in shown} & faces
+
+    summary = client.get(f"/v1/studies/{study['id']}/summary", headers=bearer(study["admin_token"])).json()
+    seed = summary["settings"]["spec"]["randomization_seed"]
+    rebuilt = _public_key(client, {**spec, "randomization_seed": seed})
+    assert _tokens(shown) <= _tokens([row["stimulus_url"] for row in rebuilt])
+    # Each study draws its own.
+    other = create(client, spec=spec, demographics={"age": False, "sex": False})
+    assert not _tokens(_shown(client, other)) & _tokens(shown)
+
+
+def test_a_study_given_a_seed_keeps_it(client) -> None:
+    spec = {**SMALL_SPEC, "versions": 1, "randomization_seed": 41}
+    study = create(client, spec=spec, demographics={"age": False, "sex": False})
+    summary = client.get(f"/v1/studies/{study['id']}/summary", headers=bearer(study["admin_token"])).json()
+    assert summary["settings"]["spec"]["randomization_seed"] == 41
+    assert _tokens(_shown(client, study)) <= _tokens([row["stimulus_url"] for row in _public_key(client, spec)])
