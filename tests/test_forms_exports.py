@@ -208,7 +208,8 @@ def test_zip_holds_every_image_once_and_a_manifest(form_set: FormSet, formats: t
             # Deflated throughout (PNGs at level 0): streaming readers refuse stored members
             # whose sizes follow in a data descriptor.
             assert info.compress_type == zipfile.ZIP_DEFLATED
-            if info.filename.endswith(".png"):
+            if info.filename.endswith(".png") or info.filename.startswith("experiment/images/"):
+                # The participant's images at level 0: compressed, padded SVGs' sizes named emotions.
                 assert info.compress_size >= info.file_size
             assert info.date_time == (1980, 1, 1, 0, 0, 0)
         jspsych = json.loads(archive.read(f"experiment/jspsych/{versions[0]}.json"))

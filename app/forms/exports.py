@@ -251,4 +251,7 @@ def stream_zip(form_set: FormSet, render: Render, addresses: Addresses, formats:
     if len(set(formats)) != len(formats):
         raise ValueError(f"formats={list(formats)!r} lists a format twice")
     files: list[dict[str, Any]] = []
-    yield from stream_members(bundle_members(form_set, render, formats, addresses, files, workers), compresslevel)
+    # The participant's images are padded to one length per format (app.padding): deflated, an
+    # SVG's padding would vanish and its compressed size name the emotion, as its length did.
+    yield from stream_members(bundle_members(form_set, render, formats, addresses, files, workers), compresslevel,
+                              plain=(f"{EXPERIMENT}images/",))

@@ -58,13 +58,16 @@ def member_info(name: str) -> zipfile.ZipInfo:
     return info
 
 
-def stream_members(members: Iterable[tuple[str, bytes]], compresslevel: int = 6) -> Iterator[bytes]:
-    """ZIP bytes for (name, data) members, pulled from `members` one at a time."""
+def stream_members(members: Iterable[tuple[str, bytes]], compresslevel: int = 6,
+                   plain: tuple[str, ...] = ()) -> Iterator[bytes]:
+    """ZIP bytes for (name, data) members, pulled from `members` one at a time; members whose
+    names start with one of `plain` are deflated at level 0 too (files padded to one length,
+    whose compressed sizes would tell them apart again)."""
     sink = ChunkBuffer()
     with zipfile.ZipFile(sink, mode="w") as archive:
         for name, data in members:
             info = member_info(name)
-            level = 0 if name.lower().endswith(UNCOMPRESSED_SUFFIXES) else compresslevel
+            level = 0 if name.lower().endswith(UNCOMPRESSED_SUFFIXES) or name.startswith(plain) else compresslevel
             archive.writestr(info, data, compresslevel=level)
             chunk = sink.take()
             if chunk:
