@@ -16,6 +16,7 @@ from __future__ import annotations
 import json
 import math
 import re
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -47,9 +48,26 @@ def read_table(table: Table) -> Recorded:
     return _recorded(times, units, intensities, [f"line {n}" for n in table.lines])
 
 
+def _unique_keys() -> Callable[[list[tuple[str, Any]]], dict[str, Any]]:
+    """An object_pairs_hook refusing a key given twice (json keeps the last, silently dropping
+    the first): objects complete in order, so in an array of flat items the k-th is item k."""
+    count = 0
+
+    def hook(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+        nonlocal count
+        out, count = dict(pairs), count + 1
+        if len(out) != len(pairs):
+            seen: set[str] = set()
+            key = next(k for k, _ in pairs if k in seen or seen.add(k))  # type: ignore[func-returns-value]
+            raise SeriesError(f"item {count - 1} gives the key {key!r} twice", "each key once per item")
+        return out
+
+    return hook
+
+
 def read_json(text: str) -> Recorded:
     try:
-        doc = json.loads(text, parse_constant=_no_constant, parse_int=_integer)
+        doc = json.loads(text, parse_constant=_no_constant, parse_int=_integer, object_pairs_hook=_unique_keys())
     except (json.JSONDecodeError, RecursionError) as exc:
         raise SeriesError(f"the body is not valid JSON ({exc})", "a JSON array of {time, au, intensity}") from None
     if not isinstance(doc, list):
