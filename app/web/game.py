@@ -8,15 +8,16 @@
 
 The page a player sees holds only opaque stimulus URLs and opaque answer tokens: nothing in
 the page, its URLs or the image bytes names the emotion, so the drawing is the only clue.
-An answer token is sealed for the kind "answer", a study's image tokens for "stimulus":
+An answer token is sealed for the kind "answer", a study's image tokens for "stimulus.png":
 the cipher binds the kind, so a stimulus token from a study's export does not open here and
 this route cannot be used to score a study's images.
 
 The rounds are drawn from a seed through a keyed function of the server's secret, so that
 a player who knows the game's seed (to replay a session) still cannot compute its answers.
 The same seed and settings give the same rounds on every worker sharing the secret. Each
-round is a new identity; the seven emotions come in shuffled blocks of seven, so every
-emotion is shown about equally often, and never the same emotion twice in a row.
+round is a new identity, and each round's emotion is drawn on its own, uniformly from the
+seven: what a player has seen says nothing of what comes next (shuffled blocks of seven would
+give the last emotion of a block away).
 
 The answer route tells what a face showed to whoever holds its token: a player can look an
 answer up before choosing, as with any client-side game. The game keeps the answer out of
