@@ -111,7 +111,10 @@ async def _run(client: httpx.AsyncClient) -> None:
     r = await client.post("/v1/studies", json={"title": "Table 4.1", "assignment": "round-robin",
                                                "sessions_per_minute": 600})
     study = r.json()
-    forms = (await client.post("/v1/forms", json={})).json()  # the researcher's answer key of the same FormSpec
+    # The researcher's answer key of the study's FormSpec: the report's defaults, with the seed the
+    # study drew for itself (its summary shows it to the researcher alone).
+    summary = (await client.get(f"/v1/studies/{study['id']}/summary", headers=bearer(study["admin_token"]))).json()
+    forms = (await client.post("/v1/forms", json=summary["settings"]["spec"])).json()
     rng = random.Random(2013)
     per_participant = {e: sum(i["emotion"] == e for i in forms["versions"][0]["items"]) for e in ANSWER_CHOICES}
     decks = {}
