@@ -28,7 +28,7 @@ from app.studies.model import DONT_KNOW, TIMEOUT, StudySettings
 from app.studies.store import Answer, Session
 
 BASE_COLUMNS = ("respondent", "age", "sex", "version", "position", "item_id", "answer", "status",
-                "response_ms", "answered_at", "facestim_version", "model_key")
+                "response_ms", "answered_at", "set_key", "facestim_version", "model_key")
 _FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
 
 
@@ -64,11 +64,13 @@ def answer_rows(settings: StudySettings, given: Iterable[tuple[Session, list[Ans
 
 
 def csv_chunks(settings: StudySettings, drawn_by: dict[str, Any] | None,
-               given: Iterable[tuple[Session, list[Answer]]]) -> Iterator[bytes]:
+               given: Iterable[tuple[Session, list[Answer]]], set_key: str | None = None) -> Iterator[bytes]:
     """The export as CSV, streamed a few hundred rows at a time (UTF-8, CRLF line ends);
-    `drawn_by` is the study's model document (None: not recorded)."""
+    `drawn_by` is the study's model document (None: not recorded), `set_key` its form set's key:
+    POST /v1/analysis refuses the rows under a spec that gives another form set (the spec without
+    the seed the study drew, say), where item ids alone would match other faces' answers."""
     names = columns(settings)
-    model = {"facestim_version": None if drawn_by is None else drawn_by["package"],
+    model = {"set_key": set_key, "facestim_version": None if drawn_by is None else drawn_by["package"],
              "model_key": None if drawn_by is None else drawn_by["model_key"]}
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\r\n")

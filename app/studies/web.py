@@ -241,7 +241,7 @@ def studies_router(config: Settings, stimulus_url: Callable[[dict], str],
         study = await _call(admin, request, study_id)
         # A plain iterator: Starlette pulls each chunk in a worker thread, so the database is read
         # in batches as the download goes, never in the event loop.
-        chunks = export.csv_chunks(study.settings, study.drawn_by, store().export(study.id))
+        chunks = export.csv_chunks(study.settings, study.drawn_by, store().export(study.id), study.spec_key)
         return StreamingResponse(chunks, media_type="text/csv; charset=utf-8", headers={
             **NO_STORE, "Content-Disposition": f'attachment; filename="study-{study.id}-answers.csv"'})
 

@@ -54,7 +54,12 @@ def test_export_is_what_was_clicked_and_reads_as_the_analysis_input(client) -> N
     # The export is the input format of POST /v1/analysis, and gives the study's own analysis.
     admin = bearer(study["admin_token"])
     csv_text = client.get(f"/v1/studies/{study['id']}/answers.csv", headers=admin).text
-    offline = client.post("/v1/analysis", json={"spec": SMALL_SPEC, "answers": csv_text})
+    # Under the study's own spec (with the seed it drew, from its summary); under the spec as it was
+    # sent, without that seed, the item ids name other faces, and every row is refused as another set's.
+    spec = client.get(f"/v1/studies/{study['id']}/summary", headers=admin).json()["settings"]["spec"]
+    offline = client.post("/v1/analysis", json={"spec": spec, "answers": csv_text})
+    guessed = client.post("/v1/analysis", json={"spec": SMALL_SPEC, "answers": csv_text}).json()
+    assert guessed["rejected_by_reason"] == {"other-form-set": len(rows)}
     live = client.get(f"/v1/studies/{study['id']}/analysis", headers=admin)
     assert offline.status_code == live.status_code == 200
     version = client.get("/version").json()
