@@ -1,7 +1,7 @@
 openapi: "3.1.0"
 info:
   title: facestim
-  version: "1.2.0"
+  version: "1.3.0"
   description: "Line-drawing faces of neutral, happiness, sadness, anger, disgust, fear and surprise at any intensity, from facial anthropometry, FACS action units and an AND-OR graph grammar. Every image is named by a key (its strong ETag): the same parameters give the same bytes in every process. Unknown or repeated query parameters are refused, and every error is an RFC 9457 problem document. Every response carries an X-Request-ID: the caller's own (1-128 letters, digits and -._:) or a new random one."
 paths:
   /v1/faces:

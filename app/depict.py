@@ -20,7 +20,7 @@ from app.geometry.box import bounds
 from app.geometry.splines import bezier_matrix
 from app.grammar.expression import ExpressedFace
 from app.grammar.face_model import Curve, face_model
-from app.grammar.frame import Frame
+from app.grammar.frame import Frame, holding_chin
 from app.grammar.landmarks import point_index
 from app.render.scene import Circle, Scene, StrokeLayout, Strokes, stroke_layout
 
@@ -91,6 +91,11 @@ def _eye_openings(face: ExpressedFace, eyes: np.ndarray) -> np.ndarray:
 
 
 @lru_cache(maxsize=1)
+def _contour_points() -> np.ndarray:
+    return face_model().curves["contour"].index
+
+
+@lru_cache(maxsize=1)
 def _feature_points() -> np.ndarray:
     return np.unique(np.concatenate([c.index for c in face_model().curves.values() if c.kind == "feature"]))
 
@@ -107,5 +112,6 @@ def depict(face: ExpressedFace, frame: Frame) -> Scene:
         for k, (name, point, _) in enumerate(drawing.pupils):
             x, y = face.points[point].tolist()
             circles.append(Circle(name, (x, y), radius, True, widths[name], openings[k]))
-    face_box = bounds(face.points.take(_feature_points(), axis=0), frame.face)
+    face_box = bounds(face.points.take(_feature_points(), axis=0),
+                      holding_chin(frame.face, face.points.take(_contour_points(), axis=0)))
     return Scene(strokes, tuple(circles), frame.head, face_box)

@@ -161,8 +161,12 @@ def depict(face: ExpressedFace, frame: Frame) -> Scene:
         else:
             strokes.append(Stroke(curve.name, face.points[curve.index], curve.closed, face.widths[curve.name],
                                   curve.kind))
-    features = np.concatenate([c.index for c in face_model().curves.values() if c.kind == "feature"])
-    return Scene(tuple(strokes), tuple(circles), frame.head, frame.face.union(box_of(face.points[features])))
+    model = face_model()
+    features = np.concatenate([c.index for c in model.curves.values() if c.kind == "feature"])
+    # Below the chin of this face's own outline, where it drops past the frame's (AU27 and the like).
+    chin = box_of(to_bezier(face.points[model.curves["contour"].index], True).reshape(-1, 2)).y1 + 0.5 * FACE_MARGIN_MM
+    face_box = frame.face if chin <= frame.face.y1 else Box(frame.face.x0, frame.face.y0, frame.face.x1, chin)
+    return Scene(tuple(strokes), tuple(circles), frame.head, face_box.union(box_of(face.points[features])))
 
 
 # --- SVG --------------------------------------------------------------------------------------
@@ -196,8 +200,9 @@ def path_points(stroke: Stroke) -> list[tuple[float, float]]:
     return out
 
 
-def view_box(box: Box, padding: float) -> tuple[int, int, int]:
-    half = max(box.x1 - box.x0, box.y1 - box.y0) * (0.5 + padding)
+def view_box(box: Box, padding: float, reach: float) -> tuple[int, int, int]:
+    span = max(box.x1 - box.x0, box.y1 - box.y0)
+    half = max(span * (0.5 + padding), span * 0.5 + reach)  # at least half the widest line beyond the paths
     cx, cy = (box.x0 + box.x1) / 2, (box.y0 + box.y1) / 2
     x0, y0 = math.floor(round((cx - half) * 100, 6)), math.floor(round((cy - half) * 100, 6))
     x1, y1 = math.ceil(round((cx + half) * 100, 6)), math.ceil(round((cy + half) * 100, 6))
@@ -211,7 +216,9 @@ def svg(scene: Scene, options: RenderOptions) -> bytes:
         box = scene.head
         for p in paths:
             box = box.union(box_of(np.array(p)))
-    x, y, side = (number(v, 2) for v in view_box(box, options.padding))
+    lines_drawn = [s.width for s in scene.strokes] + [c.width for c in scene.circles if not c.filled and c.radius > 0]
+    reach = 0.5 * options.line_width * max(lines_drawn, default=0.0)
+    x, y, side = (number(v, 2) for v in view_box(box, options.padding, reach))
     out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{options.size}" height="{options.size}" '
            f'viewBox="{x} {y} {side} {side}">']
     if options.background is not None:

@@ -13,7 +13,7 @@ from app.geometry.splines import to_bezier
 from app.grammar.emotions import emotion_catalogue
 from app.grammar.expression import ExpressedFace, ExpressionSpec, express
 from app.grammar.face_model import face_model
-from app.grammar.frame import frame_of
+from app.grammar.frame import FACE_MARGIN_MM, frame_of
 from app.grammar.identity import Identity, build_identity
 from app.render.scene import Box, Scene
 from app.render.svg import crop_box
@@ -254,3 +254,27 @@ def test_face_frame_holds_every_feature(rs_id: str, emotion: str, identity: Iden
             assert contains(scene.face, face.points[c.index]), c.name
     assert scene.face.y0 == pytest.approx(identity.point("tr")[1])
     assert scene.face.y1 > face.point("gn")[1]
+
+
+def _chin(face: ExpressedFace) -> float:
+    """The lowest point the head outline can reach (its Bezier control points' hull)."""
+    return float(to_bezier(face.points[face.curve("contour").index], True).reshape(-1, 2)[:, 1].max())
+
+
+@pytest.mark.parametrize(("rs_id", "emotion", "variant"), list(_variant_cases()))
+def test_face_crop_holds_the_chin_for_every_variant(rs_id: str, emotion: str, variant: str):
+    """The face crop runs from the brows to below the chin: the variants that drop the jaw past the
+    prototypes (surprise 27, 1+2+27, 5B+27; fear 20+27) lower it, with the frame's margin below."""
+    for seed, pop in IDENTITIES + [(7, POPULATIONS[0])]:
+        face, scene = scene_of(build_identity(seed, pop), emotion, rs_id, variant=variant)
+        assert crop_box(scene, "face").y1 >= scene.face.y1 >= _chin(face) + 0.5 * FACE_MARGIN_MM - 1e-9, (pop, seed)
+
+
+@pytest.mark.parametrize("aus", [{27: 1.0}, {26: 1.0, 27: 1.0}, {au: 1.0 for au in (1, 2, 5, 20, 25, 26, 27)}])
+def test_face_crop_holds_the_chin_of_units_combined(aus: dict[int, float], identity: Identity):
+    face = express(identity, ExpressionSpec(aus=aus, ruleset="refined"))
+    scene = build_scene(face)
+    assert scene.face.y1 >= _chin(face) + 0.5 * FACE_MARGIN_MM - 1e-9
+    # Only downward: the brows, cheeks and the top of the crop stay where the frame puts them.
+    frame = frame_of(identity.spec, "refined").face
+    assert (scene.face.y0, scene.face.x0, scene.face.x1) == pytest.approx((frame.y0, frame.x0, frame.x1))

@@ -13,7 +13,7 @@ import pytest
 from app.render.numbers import fixed, fixed_cents, runs_prefix, spell_runs
 from app.render.paths import path_points
 from app.render.scene import Circle, Scene, Stroke
-from app.render.svg import RenderOptions, _spell, crop_box, fixed_mm, render_svg, view_box
+from app.render.svg import RenderOptions, _spell, crop_box, fixed_mm, render_svg, stroke_reach, view_box
 from tests.render_fixtures import EMOTION_WORDS, STRAIGHT, STRAIGHT_FROM, STRAIGHT_TO, face_scene
 
 NS = "{http://www.w3.org/2000/svg}"
@@ -158,10 +158,21 @@ def test_view_box_is_a_square_around_the_crop_box(scene: Scene, crop: str, paddi
     assert (x, y, w) == view_box(scene, options)
     box = crop_box(scene, crop)
     assert x <= box.x0 and y <= box.y0 and x + w >= box.x1 and y + h >= box.y1
-    side = max(box.width, box.height) * (1 + 2 * padding)
-    assert w == pytest.approx(side, abs=0.02)
+    span, reach = max(box.width, box.height), stroke_reach((scene,), options.line_width)
+    assert w == pytest.approx(max(span * (1 + 2 * padding), span + 2 * reach), abs=0.02)
     assert x + w / 2 == pytest.approx((box.x0 + box.x1) / 2, abs=0.02)
     assert y + h / 2 == pytest.approx((box.y0 + box.y1) / 2, abs=0.02)
+
+
+@pytest.mark.parametrize("crop", ["head", "face"])
+@pytest.mark.parametrize("line_width", [0.5, 1.0, 4.0])
+def test_no_padding_still_holds_every_line_whole(scene: Scene, crop: str, line_width: float) -> None:
+    """At padding 0 the box is the paths' own: the ink reaching half a line beyond them stays in."""
+    options = RenderOptions(crop=crop, padding=0.0, line_width=line_width)
+    x, y, w, h = box_of(render_svg(scene, options))
+    box, half = crop_box(scene, crop), 0.5 * line_width * max(s.width for s in scene.strokes)
+    assert half > 0 and stroke_reach((scene,), line_width) == pytest.approx(half)
+    assert x <= box.x0 - half and y <= box.y0 - half and x + w >= box.x1 + half and y + h >= box.y1 + half
 
 
 def test_size_sets_only_the_pixel_size(scene: Scene, svg: bytes) -> None:

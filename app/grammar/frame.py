@@ -41,6 +41,15 @@ def _outlines_box(outlines: np.ndarray) -> Box:
     return bounds(np.matmul(bezier_matrix(n, True).reshape(-1, n), outlines).reshape(-1, 2))
 
 
+def holding_chin(face: Box, outline: np.ndarray) -> Box:
+    """The face box `face`, lowered where a drawn head outline (n, 2 control points) reaches below
+    its chin (AU27 past the prototypes' jaw, units combined by hand), with the margin the frame
+    leaves below a chin: the face crop runs from the brows to below the chin of every face.
+    An outline inside the frame leaves the box as it is."""
+    y1 = _outlines_box(outline[None]).y1 + 0.5 * FACE_MARGIN_MM
+    return face if y1 <= face.y1 else Box(face.x0, face.y0, face.x1, y1)
+
+
 @memo(maxsize=2048)  # resized with the identities (app.api.app)
 def frame_of(spec: IdentitySpec, ruleset_id: str) -> Frame:
     """The frame of the identity a spec names, under a rule set (cached like identities)."""

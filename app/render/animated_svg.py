@@ -35,7 +35,8 @@ from functools import reduce
 
 from app.render.options import RenderOptions
 from app.render.scene import Box, Circle, Scene, Stroke
-from app.render.svg import clip_data, crop_box, fixed, fixed_mm, path_data, view_box_text, width_text
+from app.render.svg import (clip_data, crop_box, fixed, fixed_mm, path_data, stroke_reach, view_box_text,
+                            width_text)
 
 
 def union_frame(scenes: Sequence[Scene]) -> list[Scene]:
@@ -112,7 +113,8 @@ def render_animated_svg(scenes: Sequence[Scene], key_times: Sequence[float], dur
         raise ValueError(f"an animation needs two or more scenes, one per key time; got {len(scenes)} scenes "
                          f"and {len(key_times)} key times")
     scenes = union_frame(scenes)
-    x, y, side = view_box_text(crop_box(scenes[0], options.crop), options.padding)
+    x, y, side = view_box_text(crop_box(scenes[0], options.crop), options.padding,
+                               stroke_reach(scenes, options.line_width))
     timeline = _Timeline(key_times, duration, loop)
     colour = options.stroke.encode()
     parts = [b'<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" viewBox="%s %s %s %s">'

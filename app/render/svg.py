@@ -56,17 +56,21 @@ from app.render.scene import Scene, Stroke, StrokeLayout, Strokes
 from app.render.stroke_markup import PATH_START, layout_plan, markup, width_groups
 
 __all__ = ["RenderOptions", "clip_data", "crop_box", "fixed", "fixed_mm", "path_data", "render_svg", "view_box",
-           "view_box_text", "width_text"]
+           "stroke_reach", "view_box_text", "width_text"]
 
 
-def _view_box(box: Box, padding: float) -> tuple[int, int, int]:
-    """(x, y, side) in 0.01 mm: a square centred on the box, rounded outwards to contain it."""
-    return _view_box_of(box.x0, box.y0, box.x1, box.y1, padding)
+def _view_box(box: Box, padding: float, reach: float = 0.0) -> tuple[int, int, int]:
+    """(x, y, side) in 0.01 mm: a square centred on the box, rounded outwards to contain it, its
+    padding at least `reach` (half the widest line: how far ink reaches beyond a path)."""
+    return _view_box_of(box.x0, box.y0, box.x1, box.y1, padding, reach)
 
 
-def _view_box_of(x0: float, y0: float, x1: float, y1: float, padding: float) -> tuple[int, int, int]:
+def _view_box_of(x0: float, y0: float, x1: float, y1: float, padding: float,
+                 reach: float = 0.0) -> tuple[int, int, int]:
     """`_view_box` of the box with these edges (the writer's own crop box is never made a Box)."""
-    half = max(x1 - x0, y1 - y0) * (0.5 + padding)
+    span = max(x1 - x0, y1 - y0)
+    # A padding too small to hold half a line (padding=0) would cut the head's outline at the edge.
+    half = max(span * (0.5 + padding), span * 0.5 + reach)
     cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
     # Rounding to 1e-6 first keeps float noise (-920.0000000001) from widening the box.
     left, top = math.floor(round((cx - half) * 100, 6)), math.floor(round((cy - half) * 100, 6))
@@ -86,9 +90,17 @@ def crop_box(scene: Scene, crop: str) -> Box:
     return _crop_box(scene, crop, path_points(scene.strokes)[0])
 
 
+def stroke_reach(scenes: Sequence[Scene], line_width: float) -> float:
+    """Half the widest line of the scenes in mm (strokes and open circles): how far the ink of a
+    line reaches beyond the path it follows."""
+    widest = max((w for scene in scenes for w in Strokes.pack(scene.strokes).widths), default=0.0)
+    widest = max([widest, *(c.width for scene in scenes for c in scene.circles if not c.filled and c.radius > 0)])
+    return 0.5 * widest * line_width
+
+
 def view_box(scene: Scene, options: RenderOptions) -> tuple[float, float, float]:
     """The SVG's viewBox as (x, y, side) in face millimetres, as written."""
-    x, y, side = _view_box(crop_box(scene, options.crop), options.padding)
+    x, y, side = _view_box(crop_box(scene, options.crop), options.padding, stroke_reach((scene,), options.line_width))
     return x / 100, y / 100, side / 100
 
 
@@ -175,15 +187,16 @@ def render_svg(scene: Scene, options: RenderOptions = RenderOptions()) -> bytes:
         outlines.take(plan.clip_rows, axis=0, out=values[plan.outlines].reshape(-1, 2), mode="clip")
     if shown:
         values[plan.circles] = [v for c in shown for v in (*c.center, c.radius)]
+    reach = 0.5 * line_width * max([0.0, *strokes.widths, *(c.width for c in shown if not c.filled)])
     if options.crop == "face":
         box = scene.face
-        x, y, side = map(fixed_cents, _view_box_of(box.x0, box.y0, box.x1, box.y1, options.padding))
+        x, y, side = map(fixed_cents, _view_box_of(box.x0, box.y0, box.x1, box.y1, options.padding, reach))
     else:
         head = scene.head
         x0, y0, x1, y1 = edges(points) if len(points) else (head.x0, head.y0, head.x1, head.y1)
         # The head frame's union with the strokes' bounds, as `bounds(points, scene.head)` makes it.
         x, y, side = map(fixed_cents, _view_box_of(min(head.x0, x0), min(head.y0, y0), max(head.x1, x1),
-                                                   max(head.y1, y1), options.padding))
+                                                   max(head.y1, y1), options.padding, reach))
     paths, clip_text, circle_text = spell_laid_out(values, plan.prefix)
     colour = options.stroke.encode()
     parts = [_SVG_OPEN % (options.size, options.size, x, y, side, side)]
@@ -238,7 +251,7 @@ def clip_data(outline: np.ndarray) -> bytes:
     return _spell(*_outline_numbers(outline)) + b"Z"
 
 
-def view_box_text(box: Box, padding: float) -> tuple[bytes, bytes, bytes]:
-    """x, y and side of the viewBox render_svg writes for a crop box."""
-    x, y, side = map(fixed_cents, _view_box(box, padding))
+def view_box_text(box: Box, padding: float, reach: float = 0.0) -> tuple[bytes, bytes, bytes]:
+    """x, y and side of the viewBox render_svg writes for a crop box (`reach`: `stroke_reach`)."""
+    x, y, side = map(fixed_cents, _view_box(box, padding, reach))
     return x, y, side
