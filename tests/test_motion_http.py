@@ -139,6 +139,22 @@ def test_sheets_and_webp_have_their_own_pixel_bound(client: TestClient, query: s
     assert limit in doc["detail"] and "16,777,216" in doc["allowed"]
 
 
+@pytest.mark.parametrize(("query", "status"), [
+    ("emotion=surprise&size=2048&fps=8&duration=1&background=transparent&format=apng", 422),  # 5 distinct, 80 MiB
+    ("emotion=surprise&size=2048&fps=8&duration=1&stroke=%23f00&format=gif", 422),
+    ("emotion=surprise&size=2048&fps=4&duration=1&background=transparent&format=apng", 200),  # 4 distinct, 64 MiB
+    ("emotion=surprise&size=512&fps=25&duration=5&format=apng", 200),  # grey: 1 byte a pixel
+])
+def test_apng_and_gif_hold_a_bounded_number_of_frame_bytes(client: TestClient, query: str, status: int) -> None:
+    """The encoder copies every distinct frame: their rasters may take at most MAX_HELD_BYTES."""
+    r = client.get(f"{A}?{query}&seed=11")
+    assert r.status_code == status
+    if status == 422:
+        doc = r.json()
+        assert doc["type"].endswith("animation-too-large") and doc["parameter"] == "size"
+        assert "MAX_HELD_BYTES" in doc["detail"] and "67,108,864" in doc["allowed"]
+
+
 BAD_POST = [
     ("", b"time,au,intensity\n0,12,0.5\n1,12,0.5\n0.5,12,0\n", "text/csv", 422, "does not increase"),
     ("", b"time,au,intensity\n0,12,nan\n1,12,0\n", "text/csv", 422, "finite"),

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from app import __version__, pipeline
+from app.motion.limits import MAX_HELD_BYTES, TooMuchWork
 from app.motion.request import AnimationRequest, SeriesMotion
 from app.motion.schedule import Frame
 from app.quantities import plain
@@ -27,6 +28,7 @@ from app.render.animated_raster import encode_apng, encode_gif, encode_webp, sce
 from app.render.animated_svg import render_animated_svg, union_frame
 from app.render.scene import Scene
 from app.render.options import RenderOptions
+from app.render.png import png_mode
 from app.render.sprites import sprite_atlas, sprite_sheet
 from app.versions import versions
 
@@ -86,6 +88,7 @@ def _raster(request: AnimationRequest, frames: list[Frame], stop: Callable[[], b
     if request.format == "atlas":
         return _dumps(sprite_atlas(_pictures(scenes, options, stop), timing.durations(1000), options.size,
                                    timing.loop, sheet_name(request), __version__))
+    _check_held(len({id(scene) for scene in scenes}), options)
     pixels: dict[int, np.ndarray] = {}
     images = []
     for scene in scenes:
@@ -103,6 +106,19 @@ def _raster(request: AnimationRequest, frames: list[Frame], stop: Callable[[], b
         return encode_gif(images, [10 * d for d in timing.durations(100)], timing.loop, _rgb(options.stroke),
                           background)
     return sprite_sheet(images, timing.durations(1000), timing.loop, sheet_name(request), __version__)[0]
+
+
+def _check_held(distinct: int, options: RenderOptions) -> None:
+    """TooMuchWork when the distinct frames' rasters would pass MAX_HELD_BYTES (limits.py): a few
+    frames of 2048 px RGBA held 240 MB, with the encoder's copies, under the pixel bound alone."""
+    channels = 1 if png_mode(options) == "L" else 4
+    held = distinct * options.size**2 * channels
+    if held > MAX_HELD_BYTES:
+        mode = "grey" if channels == 1 else "RGBA"
+        raise TooMuchWork(f"{distinct} distinct frames of {options.size} x {options.size} px {mode} are {held:,} bytes "
+                          f"of rasters; at most {MAX_HELD_BYTES:,} (MAX_HELD_BYTES)", field="size", value=options.size,
+                          allowed=f"distinct frames x size^2 x {channels} at most {MAX_HELD_BYTES:,} (a smaller size, "
+                          "fewer fps, a grey drawing on an opaque background; or format=svg)")
 
 
 def _pictures(scenes: list[Scene], options: RenderOptions, stop: Callable[[], bool]) -> list[bytes]:

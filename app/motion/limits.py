@@ -15,6 +15,11 @@ error names the limit it met, so a client knows what to change.
              second of CPU while drawn: its frames are held until it is encoded
     webp     a WebP at most MAX_WEBP_PIXELS (2^24): its encoder spends twice the CPU of
              APNG on a pixel
+    held     the distinct frames of an APNG or GIF at most MAX_HELD_BYTES (2^26, 64 MiB) as
+             rasters: the encoder keeps a copy of every frame beside them until the file is
+             written (measured at the bound, 4 transparent 2048 px frames: +176 MB; 8 of them,
+             under the pixel bound alone, took +240 MB). Known once the faces are drawn (equal
+             faces, a held apex, are one frame): 64 transparent 512 px frames, 256 grey ones
     series   at most MAX_SERIES_ROWS rows and MAX_SERIES_COLUMNS columns (an OpenFace
              file with every output has 714 columns; py-feat's about 700)
 
@@ -33,6 +38,7 @@ MAX_FRAMES = 600
 MAX_PIXELS = 2**25
 MAX_SHEET_PIXELS = 2**24  # the atlas describes the sheet, so it has the sheet's bound
 MAX_WEBP_PIXELS = 2**24
+MAX_HELD_BYTES = 2**26
 MAX_SERIES_ROWS = 100_000
 MAX_SERIES_COLUMNS = 2_000
 DURATION_RANGE = (0.1, 30.0)  # seconds
