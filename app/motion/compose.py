@@ -24,11 +24,10 @@ from app.motion.limits import MAX_HELD_BYTES, TooMuchWork
 from app.motion.request import AnimationRequest, SeriesMotion
 from app.motion.schedule import Frame
 from app.quantities import plain
-from app.render.animated_raster import encode_apng, encode_gif, encode_webp, scene_pixels
+from app.render.animated_raster import bytes_per_pixel, encode_apng, encode_gif, encode_webp, scene_pixels
 from app.render.animated_svg import render_animated_svg, union_frame
 from app.render.scene import Scene
 from app.render.options import RenderOptions
-from app.render.png import png_mode
 from app.render.sprites import sprite_atlas, sprite_sheet
 from app.versions import versions
 
@@ -111,7 +110,7 @@ def _raster(request: AnimationRequest, frames: list[Frame], stop: Callable[[], b
 def _check_held(distinct: int, options: RenderOptions) -> None:
     """TooMuchWork when the distinct frames' rasters would pass MAX_HELD_BYTES (limits.py): a few
     frames of 2048 px RGBA held 240 MB, with the encoder's copies, under the pixel bound alone."""
-    channels = 1 if png_mode(options) == "L" else 4
+    channels = bytes_per_pixel(options)
     held = distinct * options.size**2 * channels
     if held > MAX_HELD_BYTES:
         mode = "grey" if channels == 1 else "RGBA"

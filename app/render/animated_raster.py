@@ -45,6 +45,11 @@ def scene_pixels(scene: Scene, options: RenderOptions) -> np.ndarray:
     return rasterize(render_svg(scene, options), options.size, png_mode(options))
 
 
+def bytes_per_pixel(options: RenderOptions) -> int:
+    """What a frame of `scene_pixels` holds a pixel in: one byte grey, four RGBA."""
+    return 1 if png_mode(options) == "L" else 4
+
+
 def merge_runs(frames: Sequence[np.ndarray], durations: Sequence[int]) -> tuple[list[np.ndarray], list[int]]:
     """Consecutive identical frames as one, lasting as long as they did together."""
     if len(frames) != len(durations) or not frames:
