@@ -124,6 +124,11 @@ BAD: list[tuple[str, str, str | None, int, str]] = [
     ("POST", "/v1/forms", '{"ruleset": "mine"}', 422, "ruleset"),
     ("POST", "/v1/forms", '{"populations": ["martians"]}', 422, "populations"),
     ("POST", "/v1/forms", "[]", 422, "body"),
+    # checks across fields name the field they judged
+    ("POST", "/v1/forms", '{"intensities": [10, 20]}', 422, "repeat_intensity"),
+    ("POST", "/v1/forms", '{"identity": "stratified"}', 422, "populations"),
+    ("POST", "/v1/forms", '{"populations": ["naw-18-25", "3dfn-8"]}', 422, "identity"),
+    ("POST", "/v1/analysis", '{"spec": {"intensities": [10, 20]}, "answers": []}', 422, "spec.repeat_intensity"),
     ("POST", "/v1/forms?format=pdf", "{}", 400, "format"),
     ("POST", "/v1/forms?format=psychopy", "{}", 400, "version"),
     ("POST", "/v1/forms?format=jspsych&version=11", "{}", 400, "version"),

@@ -170,14 +170,15 @@ def test_study_stimulus_tokens_do_not_open_as_answers(client) -> None:
     ("/v1/game/rounds", {"rounds": MAX_ROUNDS + 1}, 422, "rounds"),
     ("/v1/game/rounds", {"rounds": "10"}, 422, "rounds"),
     ("/v1/game/rounds", {"rounds": True}, 422, "rounds"),
-    ("/v1/game/rounds", {"intensity": {"min": 80, "max": 20}}, 422, "intensity"),
     ("/v1/game/rounds", {"intensity": {"min": -1}}, 422, "intensity.min"),
     ("/v1/game/rounds", {"intensity": {"min": 0}}, 422, "intensity.min"),
+    ("/v1/game/rounds", {"intensity": {"min": 80, "max": 20}}, 422, "intensity.min"),
+    ("/v1/game/rounds", {"seed": ""}, 422, "seed"),
     ("/v1/game/rounds", {"intensity": {"min": 0, "max": 0}}, 422, "intensity.min"),
     ("/v1/game/rounds", {"intensity": {"max": 100.5}}, 422, "intensity.max"),
-    ("/v1/game/rounds", {"seed": -1}, 422, "body"),
-    ("/v1/game/rounds", {"seed": "x" * 65}, 422, "body"),
-    ("/v1/game/rounds", {"seed": "tab\there"}, 422, "body"),
+    ("/v1/game/rounds", {"seed": -1}, 422, "seed"),
+    ("/v1/game/rounds", {"seed": "x" * 65}, 422, "seed"),
+    ("/v1/game/rounds", {"seed": "tab\there"}, 422, "seed"),
     ("/v1/game/rounds", {"ruleset": "nope"}, 422, "ruleset"),
     ("/v1/game/rounds", {"population": "martians"}, 422, "population"),
     ("/v1/game/rounds", {"population": "naw-18-25-female:50,naw-18-25-female:50"}, 422, "population"),
@@ -201,6 +202,7 @@ def test_bad_bodies_are_problems_naming_the_field(client, path: str, body, statu
     assert r.status_code == status, r.text
     assert r.headers["content-type"] == "application/problem+json"
     assert r.json()["parameter"] == parameter
+    assert "{" not in str(r.json()["value"])  # the value judged, never a repr of the whole body
 
 
 def test_an_empty_body_is_a_default_game(client) -> None:

@@ -176,9 +176,17 @@ def validation_issues(errors: Sequence[dict[str, Any]], schema: dict[str, Any] |
     out = []
     for e in errors:
         message = str(e.get("msg", "invalid value")).removeprefix("Value error, ")
-        value = e.get("input")
-        loc = e.get("loc", ())
+        # A missing field's "input" is the object it is missing from: no value of its own.
+        value = None if e.get("type") == "missing" else e.get("input")
+        loc = tuple(e.get("loc", ()))
+        error = (e.get("ctx") or {}).get("error")
+        if isinstance(error, InputError) and error.field:
+            # A check across fields (a model validator) names the field it judged, and its value,
+            # not the whole object it was given.
+            loc, value = (*loc, *error.field.split(".")), error.value
         said = message.partition("allowed: ")[2].strip() or None
+        if isinstance(error, InputError) and error.allowed:
+            said = error.allowed
         allowed = said or (allowed_at(schema, loc) if schema is not None else None)
         out.append(Issue(_location(loc), message, None if value is None else shown(value), allowed))
     return out

@@ -14,6 +14,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
+from app.errors import InputError
 from app.forms.vocabulary import ANSWER_CHOICES, EMOTIONS
 
 IdentityPolicy = Literal["set", "version", "item", "stratified"]
@@ -191,17 +192,20 @@ class FormSpec(BaseModel):
     @model_validator(mode="after")
     def _check_combination(self) -> FormSpec:
         if self.repeat_intensity is not None and self.repeat_intensity not in self.intensities:
-            raise ValueError(
+            raise InputError(
                 f"repeat_intensity={self.repeat_intensity} is not among intensities {self.intensities}; "
-                "allowed: one of the intensities, or null/0 for no repeated items"
-            )
+                "allowed: one of the intensities, or null/0 for no repeated items",
+                field="repeat_intensity", value=self.repeat_intensity,
+                allowed=f"one of the intensities {self.intensities}, or null/0 for no repeated items")
         if self.identity == "stratified" and not self.populations:
-            raise ValueError("identity='stratified' needs populations: a non-empty list of population ids")
+            raise InputError("identity='stratified' needs populations: a non-empty list of population ids",
+                             field="populations", value=self.populations, allowed="a non-empty list of population ids")
         if self.identity != "stratified" and len(self.populations) > 1:
-            raise ValueError(
+            raise InputError(
                 f"identity={self.identity!r} draws every face from one population but populations has "
-                f"{len(self.populations)}; allowed: at most one, or identity='stratified' to cycle through them"
-            )
+                f"{len(self.populations)}; allowed: at most one, or identity='stratified' to cycle through them",
+                field="identity", value=self.identity,
+                allowed="'stratified' to cycle through the populations, or at most one population")
         return self
 
     @property

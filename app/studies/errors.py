@@ -15,9 +15,12 @@ class StudyError(ValueError):
     parameter: str | None = None
     value: str | None = None  # the value the problem names, when there is one
 
-    def __init__(self, detail: str, *, allowed: str | None = None) -> None:
+    def __init__(self, detail: str, *, allowed: str | None = None, parameter: str | None = None,
+                 value: object = None) -> None:
         super().__init__(detail)
         self.allowed = allowed
+        if parameter is not None:  # else the class's own (None, or a fixed one)
+            self.parameter, self.value = parameter, None if value is None else str(value)
 
 
 class UnknownStudy(StudyError):

@@ -138,10 +138,12 @@ def checked_answer(settings: StudySettings, session: Session, body: ItemAnswer, 
         raise WrongStage("the demographic questions come before the faces", allowed="POST .../session/demographics")
     if body.position > len(items):
         raise InvalidAnswer(f"position {body.position} is out of range; the form has positions 1..{len(items)}",
-                            allowed=f"1..{len(items)}")
+                            allowed=f"1..{len(items)}", parameter="position", value=body.position)
     if body.answer == DONT_KNOW and not settings.dont_know:
-        raise InvalidAnswer("this study offers no \"don't know\" answer", allowed="one of the seven emotions")
+        raise InvalidAnswer("this study offers no \"don't know\" answer", allowed="one of the seven emotions",
+                            parameter="answer", value=body.answer)
     if body.answer == TIMEOUT and settings.item_seconds is None:
-        raise InvalidAnswer("this study has no time limit per item", allowed="one of the seven emotions")
+        raise InvalidAnswer("this study has no time limit per item", allowed="one of the seven emotions",
+                            parameter="answer", value=body.answer)
     item = items[body.position - 1]
     return Answer(body.position, item.item_id, body.answer, body.response_ms, now)

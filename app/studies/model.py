@@ -16,6 +16,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
+from app.errors import InputError
 from app.forms import ANSWER_CHOICES, FormSpec
 from app.grammar.expression import ruleset
 from app.grammar.identity import population
@@ -103,25 +104,43 @@ class Question(BaseModel):
             raise ValueError(f"question {self.id!r} has min {self.min} above max {self.max}")
         return self
 
+    def _low(self) -> int:
+        return -(10**9) if self.min is None else self.min
+
+    def _high(self) -> int:
+        return 10**9 if self.max is None else self.max
+
+    def _allowed(self) -> str:
+        if self.kind == "choice":
+            return "one of " + ", ".join(self.options)
+        if self.kind == "number":
+            return f"a whole number {self._low()}..{self._high()}"
+        return "a text of at most 200 characters"
+
     def check(self, value: Any) -> str | int | None:
         """A participant's answer to this question, or ValueError naming what is allowed."""
+        where = f"answers.{self.id}"
         if value is None or value == "":
             if self.required:
-                raise ValueError(f"{self.id} is required")
+                raise InputError(f"{self.id} is required", field=where, value=value, allowed=self._allowed())
             return None
         if self.kind == "choice":
             if value not in self.options:
-                raise ValueError(f"{self.id}={value!r}; allowed: {', '.join(self.options)}")
+                raise InputError(f"{self.id}={value!r}; allowed: {', '.join(self.options)}", field=where, value=value,
+                                 allowed=self._allowed())
             return value
         if self.kind == "number":
             if isinstance(value, bool) or not isinstance(value, int):
-                raise ValueError(f"{self.id}={value!r} is not a whole number")
-            low = -(10**9) if self.min is None else self.min
-            high = 10**9 if self.max is None else self.max
-            if not low <= value <= high:
-                raise ValueError(f"{self.id}={value} is out of range; allowed: {low}..{high}")
+                raise InputError(f"{self.id}={value!r} is not a whole number", field=where, value=value,
+                                 allowed=self._allowed())
+            if not self._low() <= value <= self._high():
+                raise InputError(f"{self.id}={value} is out of range; allowed: {self._low()}..{self._high()}",
+                                 field=where, value=value, allowed=self._allowed())
             return value
-        return clean_text(self.id, value, 200)
+        try:
+            return clean_text(self.id, value, 200)
+        except ValueError as exc:  # named as the answer it is; the text is not echoed back
+            raise InputError(str(exc), field=where, allowed=self._allowed()) from None
 
 
 class Demographics(BaseModel):
@@ -172,8 +191,11 @@ class StudySettings(BaseModel):
     def _check_model(cls, spec: FormSpec) -> FormSpec:
         # The FormSpec checks the shape of a rule set or population id; the model knows which exist.
         ruleset(spec.ruleset)
-        for name in spec.populations:
-            population(name)
+        for k, name in enumerate(spec.populations):
+            try:
+                population(name)
+            except InputError as exc:  # named where it was given: spec.populations.<k>
+                raise InputError(str(exc), field=f"populations.{k}", value=name, allowed=exc.allowed) from None
         return spec
 
     @field_validator("consent", mode="before")
@@ -224,15 +246,19 @@ class DemographicAnswers(BaseModel):
         for name, wanted in (("age", asked.age), ("sex", asked.sex)):
             value = getattr(self, name)
             if value is not None and not wanted:
-                raise ValueError(f"the study does not ask for {name}")
+                raise InputError(f"the study does not ask for {name}", field=name, value=value,
+                                 allowed=f"no {name}: the study does not ask for it")
             if wanted and value is None and asked.required:
-                raise ValueError(f"{name} is required")
+                raise InputError(f"{name} is required", field=name, value=value,
+                                 allowed="an age" if name == "age" else "one of " + ", ".join(SEXES))
             if wanted:
                 out[name] = value
         known = {q.id: q for q in asked.questions}
         unknown = sorted(set(self.answers) - set(known))
         if unknown:
-            raise ValueError(f"the study asks no question {unknown[0]!r}; asked: {', '.join(known) or 'none'}")
+            raise InputError(f"the study asks no question {unknown[0]!r}; asked: {', '.join(known) or 'none'}",
+                             field=f"answers.{unknown[0]}", value=self.answers[unknown[0]],
+                             allowed=f"answers to {', '.join(known)}" if known else "no answers: the study asks none")
         for qid, question in known.items():
             out[qid] = question.check(self.answers.get(qid))
         return out

@@ -28,6 +28,7 @@ from app import versions
 from app.api.json_body import read_model
 from app.api.problems import Issue, Problem, bad_request
 from app.config import Settings
+from app.errors import InputError
 from app.forms import ANSWER_CHOICES, confusion_heatmap, group_chart, recognition_chart
 from app.studies import export, flow
 from app.studies.database import connect, database_url, migrate
@@ -294,8 +295,10 @@ def studies_router(config: Settings, stimulus_url: Callable[[dict], str],
             drawing(fixed)  # the faces come next: refuse before storing anything
             try:
                 values = body.checked(fixed.settings.demographics)
-            except ValueError as exc:
-                raise InvalidAnswer(str(exc), allowed="the questions the study asks") from None
+            except ValueError as exc:  # an InputError names the answer and its value
+                field = exc if isinstance(exc, InputError) else None
+                raise InvalidAnswer(str(exc), allowed=(field and field.allowed) or "the questions the study asks",
+                                    parameter=field and field.field, value=field and field.value) from None
             return state(fixed, store().set_demographics(session, values))
 
         return _json(await _call(run))

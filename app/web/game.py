@@ -77,7 +77,8 @@ class IntensityRange(BaseModel):
     @model_validator(mode="after")
     def _ordered(self) -> IntensityRange:
         if self.min > self.max:
-            raise ValueError(f"intensity min {self.min} is above max {self.max}; allowed: min <= max")
+            raise InputError(f"intensity min {self.min} is above max {self.max}; allowed: min <= max", field="min",
+                             value=self.min, allowed=f"min <= max ({self.max})")
         return self
 
 
@@ -101,9 +102,11 @@ class RoundsRequest(BaseModel):
     @model_validator(mode="after")
     def _seed_shape(self) -> RoundsRequest:
         if isinstance(self.seed, int) and not 0 <= self.seed <= SEED_MAX:
-            raise ValueError(f"seed {self.seed} is out of range; allowed: an integer 0..{SEED_MAX}")
+            raise InputError(f"seed {self.seed} is out of range; allowed: an integer 0..{SEED_MAX}", field="seed",
+                             value=self.seed, allowed=f"an integer 0..{SEED_MAX}, or 1-64 printable ASCII characters")
         if isinstance(self.seed, str) and not _SEED_TEXT.fullmatch(self.seed):
-            raise ValueError("seed text must be 1-64 printable ASCII characters")
+            raise InputError("seed text must be 1-64 printable ASCII characters", field="seed", value=self.seed,
+                             allowed=f"1-64 printable ASCII characters, or an integer 0..{SEED_MAX}")
         return self
 
 

@@ -264,10 +264,16 @@ def test_demographic_answers_are_checked_and_kept(client) -> None:
     sid = study["id"]
     token, _ = start(client, sid)
     post = lambda body: client.post(f"/v1/studies/{sid}/session/demographics", json=body, headers=bearer(token))
-    for bad in ({"age": 131, "answers": {"hand": "left"}}, {"answers": {}}, {"answers": {"hand": "both"}},
-                {"answers": {"hand": "left", "years": 31}}, {"answers": {"hand": "left", "shoe": "42"}},
-                {"answers": {"hand": "left", "note": "a\x00b"}}):
-        assert post(bad).status_code == 422, bad
+    for bad, named, value in (({"age": 131, "answers": {"hand": "left"}}, "age", "131"),
+                              ({"answers": {}}, "answers.hand", None),
+                              ({"answers": {"hand": "both"}}, "answers.hand", "both"),
+                              ({"answers": {"hand": "left", "years": 31}}, "answers.years", "31"),
+                              ({"answers": {"hand": "left", "shoe": "42"}}, "answers.shoe", "42"),
+                              ({"answers": {"hand": "left", "note": "a\x00b"}}, "answers.note", None)):
+        r = post(bad)
+        # Each refusal names the answer it refused, and its value (a text's is not echoed whole).
+        assert r.status_code == 422 and r.json()["parameter"] == named, (bad, r.json())
+        assert value is None or r.json()["value"] == value, (bad, r.json())
     given = {"age": 41, "sex": "male", "answers": {"hand": "right", "years": 12, "note": "=HYPERLINK(\"x\")"}}
     assert post(given).status_code == 200 and post(given).status_code == 200  # the same again: accepted
     assert post({**given, "age": 42}).status_code == 409
@@ -331,8 +337,9 @@ def test_the_analysis_downloads(client) -> None:
     ({"item_seconds": 0}, "item_seconds"),
     ({"assignment": "alphabetical"}, "assignment"),
     ({"spec": {"versions": 0}}, "spec.versions"),
-    ({"spec": {"ruleset": "nope"}}, "spec"),
-    ({"spec": {"populations": ["martians"]}}, "spec"),
+    ({"spec": {"ruleset": "nope"}}, "spec.ruleset"),
+    ({"spec": {"populations": ["naw-18-25", "martians"], "identity": "stratified"}}, "spec.populations.1"),
+    ({"spec": {"intensities": [10, 20]}}, "spec.repeat_intensity"),
     ({"demographics": {"questions": [{"id": "age", "label": "Age again", "kind": "number"}]}}, "demographics.questions.0.id"),
     ({"demographics": {"questions": [{"id": "q", "label": "Pick", "options": ["one"]}]}}, "demographics.questions.0"),
     ({"colour": "blue"}, "colour"),
