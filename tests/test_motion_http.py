@@ -96,6 +96,7 @@ def test_the_same_motion_gives_the_same_key_whatever_the_file(client: TestClient
 BAD_GET = [
     ("emotion=rage2", 400, "emotion"),
     ("emotion=anger&intensty=5", 400, "intensty"),
+    ("emotion=anger&smoothing=2", 400, "smoothing"),  # a POST parameter: the problem says so
     ("fps=0", 400, "fps"),
     ("fps=2.5", 400, "fps"),
     ("duration=-1", 400, "duration"),
@@ -174,6 +175,8 @@ BAD_POST = [
     ("source=py-feat", b"time,au,intensity\n0,12,0.5\n1,12,0\n", "text/csv", 422, "unknown column"),
     ("source=openface", b'[{"time": 0, "au": 12, "intensity": 0.5}]', "application/json", 422, "long form"),
     ("emotion=anger", b"time,au,intensity\n0,12,0.5\n1,12,0\n", "text/csv", 400, "unknown parameter"),
+    ("duration=2", b"time,au,intensity\n0,12,0.5\n1,12,0\n", "text/csv", 400, "applies to GET /v1/animations"),
+    ("face_id=1", b"time,au,intensity\n0,12,0.5\n1,12,0\n", "text/csv", 400, "face_id applies to OpenFace"),
     ("smoothing=9", b"time,au,intensity\n0,12,0.5\n1,12,0\n", "text/csv", 400, "out of range"),
     ("format=gif&fps=55", b"time,au,intensity\n0,12,0.5\n1,12,0\n", "text/csv", 400, "GIF"),
 ]

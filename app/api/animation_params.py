@@ -165,9 +165,18 @@ def _pick(given: Mapping[str, Any], names: tuple[str, ...]) -> dict[str, Any]:
     return {n: given[n] for n in names if n in given}
 
 
+def _elsewhere(params: Mapping[str, Param]) -> dict[str, str]:
+    """Where the parameters of the other form of /v1/animations apply, for a request that gives them here."""
+    if params is get_params():
+        return {n: "applies to POST /v1/animations, which animates a recorded series"
+                for n in post_params() if n not in params}
+    return {n: "applies to GET /v1/animations; a posted series gives its own times"
+            for n in get_params() if n not in params}
+
+
 def _split(raw: bytes | str, params: Mapping[str, Param]) -> tuple[dict[str, str], dict[str, Any], _Found]:
     """(the face's raw values, the motion's parsed values, the problems so far)."""
-    values, issues = checked_values(decode_query(raw), params)
+    values, issues = checked_values(decode_query(raw), params, _elsewhere(params))
     face = set(face_params()) - {"format"}
     own = {n: p for n, p in params.items() if n not in face}
     given = parse_values({n: v for n, v in values.items() if n in own}, own, issues)

@@ -106,10 +106,13 @@ def decode_query(raw: bytes | str) -> list[tuple[str, str]]:
     return pairs
 
 
-def _unknown(name: str, known: Iterable[str]) -> Issue:
+def _unknown(name: str, known: Iterable[str], elsewhere: Mapping[str, str]) -> Issue:
     names = sorted(known)
-    near = difflib.get_close_matches(name.lower(), names, n=1, cutoff=0.6)
-    hint = f"; did you mean {near[0]!r}?" if near else ""
+    if name in elsewhere:  # a parameter of the route's other form: say where it belongs, not a near name
+        hint = f": {name} {elsewhere[name]}"
+    else:
+        near = difflib.get_close_matches(name.lower(), names, n=1, cutoff=0.6)
+        hint = f"; did you mean {near[0]!r}?" if near else ""
     return Issue(shown(name), f"unknown parameter {shown(name)!r}{hint}", None, ", ".join(names),
                  code="unknown-parameter")
 
@@ -127,8 +130,10 @@ def _check_value(spec: Param, value: str) -> Issue | None:
     return None
 
 
-def checked_values(pairs: list[tuple[str, str]], params: Mapping[str, Param]) -> tuple[dict[str, str], list[Issue]]:
-    """Raw values by name, and the issues with names, repetitions, lengths and characters."""
+def checked_values(pairs: list[tuple[str, str]], params: Mapping[str, Param],
+                   elsewhere: Mapping[str, str] | None = None) -> tuple[dict[str, str], list[Issue]]:
+    """Raw values by name, and the issues with names, repetitions, lengths and characters;
+    `elsewhere` says where a parameter unknown here applies instead (name -> "applies to ...")."""
     counts: dict[str, int] = {}
     for name, _ in pairs:
         counts[name] = counts.get(name, 0) + 1
@@ -139,7 +144,7 @@ def checked_values(pairs: list[tuple[str, str]], params: Mapping[str, Param]) ->
         if name in reported:
             continue
         if name not in params:
-            issues.append(_unknown(name, params))
+            issues.append(_unknown(name, params, elsewhere or {}))
             reported.add(name)
         elif counts[name] > 1:
             issues.append(Issue(name, f"parameter {name!r} is given {counts[name]} times; give it once",

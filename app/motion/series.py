@@ -98,8 +98,9 @@ def read(body: bytes, options: SeriesOptions, json_body: bool | None = None) -> 
         _no_source_fps(options, source)
     if source == "openface":
         return openface.read(table, options.min_confidence, options.face_id)
-    if options.face_id is not None:
-        raise SeriesError("face_id applies to OpenFace files", "leave face_id out")
+    if options.face_id is not None:  # a query parameter the body has no use for: a 400 naming it, as source_fps
+        raise MotionError(f"face_id applies to OpenFace files, which track several faces; this {source} series has "
+                          "one", field="face_id", value=options.face_id, allowed="leave face_id out")
     if source == "py-feat":
         return pyfeat.read(table, options.min_confidence, options.source_fps)
     return longform.read_table(table)
