@@ -129,6 +129,9 @@ BAD: list[tuple[str, str, str | None, int, str]] = [
     ("POST", "/v1/forms", '{"identity": "stratified"}', 422, "populations"),
     ("POST", "/v1/forms", '{"populations": ["naw-18-25", "3dfn-8"]}', 422, "identity"),
     ("POST", "/v1/analysis", '{"spec": {"intensities": [10, 20]}, "answers": []}', 422, "spec.repeat_intensity"),
+    ("POST", "/v1/analysis", '{"answers": ""}', 422, "spec"),
+    ("POST", "/v1/analysis", '{"answer_key": {"format": "facestim.answer-key/1", "set_key": "x", "spec": {}}, '
+     '"answers": ""}', 422, "answer_key.set_key"),
     ("POST", "/v1/forms?format=pdf", "{}", 400, "format"),
     ("POST", "/v1/forms?format=psychopy", "{}", 400, "version"),
     ("POST", "/v1/forms?format=jspsych&version=11", "{}", 400, "version"),
@@ -166,6 +169,8 @@ def test_bad_request_is_a_problem(client: TestClient, method: str, url: str, bod
     assert problem["instance"] == url.split("?")[0]
     named = {problem["parameter"], *(e["parameter"] for e in problem["errors"])}
     assert parameter in named, problem
+    # A value is the one judged, never a Python repr of an object around it.
+    assert not any(str(e["value"]).startswith(("{'", "[{")) for e in problem["errors"]), problem
     for error in problem["errors"]:
         assert error["detail"] and (error["allowed"] or error["code"] != "invalid-parameter" or status != 400)
 

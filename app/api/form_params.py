@@ -45,8 +45,9 @@ class AnswerKey(BaseModel):
     @model_validator(mode="after")
     def _check_set_key(self) -> AnswerKey:
         if spec_key(self.spec) != self.set_key:
-            raise ValueError("the answer key's set_key does not match its spec: the key was edited, or was "
-                             "exported by a version of the service that orders forms differently")
+            raise InputError("the answer key's set_key does not match its spec: the key was edited, or was "
+                             "exported by a version of the service that orders forms differently", field="set_key",
+                             value=self.set_key, allowed=f"the set_key of its spec, {spec_key(self.spec)}")
         return self
 
 
@@ -75,7 +76,10 @@ class AnalysisRequest(BaseModel):
     @model_validator(mode="after")
     def _one_design(self) -> AnalysisRequest:
         if (self.spec is None) == (self.answer_key is None):
-            raise ValueError("give the forms' spec or their answer key (one of the two)")
+            both = self.spec is not None
+            raise InputError("give the forms' spec or their answer key (one of the two)",
+                             field="answer_key" if both else "spec", value=None,
+                             allowed="spec or answer_key, not both" if both else "a spec, or an answer_key")
         return self
 
     @property

@@ -239,11 +239,11 @@ class _Checker:
         try:
             if "__extra__" in record:
                 raise _Reject("extra-fields", f"row has {record['__extra__']} more field(s) than the header")
-            given_set = record.get("set_key", "")
+            given_set = record.get("set_key", "").strip().lower()
             if given_set and given_set != self.form_set.key:
                 # Item ids repeat from set to set: read under another set, they would score other faces.
-                raise _Reject("other-form-set", f"set_key {given_set[:16]}... is another form set's; this spec "
-                              f"gives {self.form_set.key[:16]}... (a study's spec is in its summary)")
+                raise _Reject("other-form-set", f"set_key {given_set[:64]!r} is another form set's; this spec "
+                              f"gives {self.form_set.key} (a study's spec is in its summary)")
             item = self.item(record)
             respondent = self.respondent(record, item)
             answer = _answer(record.get("answer", ""))

@@ -95,13 +95,18 @@ class Question(BaseModel):
     @model_validator(mode="after")
     def _check_kind(self) -> Question:
         if self.kind == "choice" and len(self.options) < 2:
-            raise ValueError(f"question {self.id!r} is a choice and needs at least 2 options")
+            raise InputError(f"question {self.id!r} is a choice and needs at least 2 options", field="options",
+                             value=self.options, allowed="at least 2 options")
         if self.kind != "choice" and self.options:
-            raise ValueError(f"question {self.id!r} is a {self.kind} and takes no options")
+            raise InputError(f"question {self.id!r} is a {self.kind} and takes no options", field="options",
+                             value=self.options, allowed="no options, or kind choice")
         if self.kind != "number" and (self.min is not None or self.max is not None):
-            raise ValueError(f"question {self.id!r} is a {self.kind}; only number questions take min and max")
+            bound = "min" if self.min is not None else "max"
+            raise InputError(f"question {self.id!r} is a {self.kind}; only number questions take min and max",
+                             field=bound, value=getattr(self, bound), allowed="no min or max, or kind number")
         if self.min is not None and self.max is not None and self.min > self.max:
-            raise ValueError(f"question {self.id!r} has min {self.min} above max {self.max}")
+            raise InputError(f"question {self.id!r} has min {self.min} above max {self.max}", field="min",
+                             value=self.min, allowed=f"min <= max ({self.max})")
         return self
 
     def _low(self) -> int:

@@ -341,7 +341,10 @@ def test_the_analysis_downloads(client) -> None:
     ({"spec": {"populations": ["naw-18-25", "martians"], "identity": "stratified"}}, "spec.populations.1"),
     ({"spec": {"intensities": [10, 20]}}, "spec.repeat_intensity"),
     ({"demographics": {"questions": [{"id": "age", "label": "Age again", "kind": "number"}]}}, "demographics.questions.0.id"),
-    ({"demographics": {"questions": [{"id": "q", "label": "Pick", "options": ["one"]}]}}, "demographics.questions.0"),
+    ({"demographics": {"questions": [{"id": "q", "label": "Pick", "options": ["one"]}]}},
+     "demographics.questions.0.options"),
+    ({"demographics": {"questions": [{"id": "q", "label": "Say", "kind": "text", "min": 3}]}},
+     "demographics.questions.0.min"),
     ({"colour": "blue"}, "colour"),
 ])
 def test_settings_are_validated(client, settings: dict, field: str) -> None:
