@@ -27,6 +27,7 @@ class Body(BaseModel):
     name: str = Field("a", min_length=1, max_length=8, pattern="^[a-z]+$")
     kind: Literal["png", "svg"] = "png"
     seconds: Annotated[int, Field(ge=1, le=60)] | None = None
+    ms: int = Field(0, ge=0, le=24 * 3600 * 1000)
     tags: list[str] = Field(default_factory=list, max_length=3)
     inner: Inner = Inner()
     rows: list[Inner] = Field(default_factory=list)
@@ -41,10 +42,11 @@ class Body(BaseModel):
     ('{"name": ""}', "name", "text of 1..8 characters matching ^[a-z]+$"),
     ('{"kind": "gif"}', "kind", "one of: png, svg"),
     ('{"seconds": 0}', "seconds", "an integer 1..60 or null"),
+    ('{"ms": -1}', "ms", "an integer 0..86400000"),  # as written, not 8.64e+07
     ('{"tags": ["a", "b", "c", "d"]}', "tags", "a list of at most 3 items"),
     ('{"inner": {"low": 101}}', "inner.low", "an integer 0..100"),
     ('{"rows": [{"low": 0}, {"low": -1}]}', "rows.1.low", "an integer 0..100"),
-    ('{"colour": 1}', "colour", "the fields rounds, above, share, name, kind, seconds, tags, inner, rows"),
+    ('{"colour": 1}', "colour", "the fields rounds, above, share, name, kind, seconds, ms, tags, inner, rows"),
 ])
 def test_allowed_is_the_fields_constraint(body: str, parameter: str, allowed: str) -> None:
     with pytest.raises(Problem) as caught:

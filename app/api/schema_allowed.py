@@ -66,6 +66,11 @@ def _describe(root: dict[str, Any], node: dict[str, Any]) -> str | None:
     return " or ".join(dict.fromkeys(said)) or None
 
 
+def _bound(value: float) -> str:
+    """A bound as a person writes it: 86400000, not 8.64e+07; 0.5 as it is."""
+    return str(int(value)) if float(value).is_integer() else f"{value:g}"
+
+
 def _one(node: dict[str, Any]) -> str | None:
     if "enum" in node:
         return "one of: " + ", ".join(map(str, node["enum"]))
@@ -77,9 +82,9 @@ def _one(node: dict[str, Any]) -> str | None:
         high = node.get("maximum", node.get("exclusiveMaximum"))
         exclusive = "exclusiveMinimum" in node or "exclusiveMaximum" in node
         if low is not None and high is not None and not exclusive:
-            return f"{_TYPES[kind]} {low:g}..{high:g}"
-        bounds = [f"{'>' if 'exclusiveMinimum' in node else '>='} {low:g}" if low is not None else "",
-                  f"{'<' if 'exclusiveMaximum' in node else '<='} {high:g}" if high is not None else ""]
+            return f"{_TYPES[kind]} {_bound(low)}..{_bound(high)}"
+        bounds = [f"{'>' if 'exclusiveMinimum' in node else '>='} {_bound(low)}" if low is not None else "",
+                  f"{'<' if 'exclusiveMaximum' in node else '<='} {_bound(high)}" if high is not None else ""]
         if any(bounds):
             return f"{_TYPES[kind]} " + " and ".join(b for b in bounds if b)
     if kind == "string":
