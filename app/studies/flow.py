@@ -16,7 +16,7 @@ import threading
 from collections.abc import Callable
 from typing import Any
 
-from app.forms import ConstraintError, FormItem, FormSet, FormSpec, build_form_set, spec_key
+from app.forms import ANSWER_CHOICES, ConstraintError, FormItem, FormSet, FormSpec, build_form_set, spec_key
 from app.forms.spec import SEED_MAX
 from app.studies.errors import InvalidAnswer, ModelChanged, SessionExpired, WrongStage
 from app.studies.model import DONT_KNOW, TIMEOUT, ItemAnswer, StudySettings
@@ -84,6 +84,13 @@ def same_model(drawn_by: dict[str, Any] | None, service: dict[str, Any]) -> None
     """
     if drawn_by is not None and drawn_by["model_key"] != service["model_key"]:
         raise ModelChanged(drawn_by, service)
+
+
+def offered_answers(settings: StudySettings) -> tuple[str, ...]:
+    """The answers an item of this study takes: the seven emotions, and "don't know" or a timeout
+    where the study offers them."""
+    return (*ANSWER_CHOICES, *((DONT_KNOW,) if settings.dont_know else ()),
+            *((TIMEOUT,) if settings.item_seconds is not None else ()))
 
 
 def asks_demographics(settings: StudySettings) -> bool:

@@ -12,6 +12,7 @@ created under it, and its items are served only while the service still runs tha
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import threading
 import time
@@ -306,7 +307,7 @@ def studies_router(config: Settings, stimulus_url: Callable[[dict], str],
     @router.post("/v1/studies/{study_id}/session/answers", include_in_schema=False)
     async def answer(request: Request, study_id: str) -> Response:
         _no_query(request)
-        body = await _body(request, ItemAnswer)
+        body = await _item_answer(request, study_id)
 
         def run() -> dict[str, Any]:
             fixed = store().fixed(study_id)
@@ -321,6 +322,23 @@ def studies_router(config: Settings, stimulus_url: Callable[[dict], str],
             return state(fixed, store().add_answer(study_id, token, make))
 
         return _json(await _call(run))
+
+    async def _item_answer(request: Request, study_id: str) -> ItemAnswer:
+        """The body of an answer; a refused answer is told what this study takes (the body's model
+        knows every answer any study may take, "don't know" and timeouts included)."""
+        try:
+            return await _body(request, ItemAnswer)
+        except Problem as exc:
+            if not any(i.parameter == "answer" for i in exc.issues):
+                raise
+            try:
+                settings = (await _call(store().fixed, study_id)).settings
+            except Problem:
+                raise exc from None  # an unknown study: the body's own problem
+            allowed = "one of: " + ", ".join(flow.offered_answers(settings))
+            issues = tuple(dataclasses.replace(i, allowed=allowed) if i.parameter == "answer" else i
+                           for i in exc.issues)
+            raise dataclasses.replace(exc, issues=issues) from None
 
     page_routes(router, lambda study_id: store().study(study_id))
     return router

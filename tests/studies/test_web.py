@@ -487,3 +487,13 @@ def test_a_study_given_a_seed_keeps_it(client) -> None:
     summary = client.get(f"/v1/studies/{study['id']}/summary", headers=bearer(study["admin_token"])).json()
     assert summary["settings"]["spec"]["randomization_seed"] == 41
     assert _tokens(_shown(client, study)) <= _tokens([row["stimulus_url"] for row in _public_key(client, spec)])
+
+
+@pytest.mark.parametrize(("extra", "offered"), [({}, ()), ({"dont_know": True}, ("dont_know",)),
+                                                ({"dont_know": True, "item_seconds": 5}, ("dont_know", "timeout"))])
+def test_a_refused_answer_is_told_what_this_study_takes(client, extra: dict, offered: tuple[str, ...]) -> None:
+    study = create(client, spec=SMALL_SPEC, demographics={"age": False, "sex": False}, **extra)
+    token, _ = start(client, study["id"])
+    r = answer(client, study["id"], token, 1, "joy")
+    assert r.status_code == 422 and r.json()["parameter"] == "answer"
+    assert r.json()["allowed"] == "one of: " + ", ".join((*ANSWER_CHOICES, *offered))
