@@ -945,7 +945,7 @@ paths:
       summary: A face by its opaque token
       tags:
       - faces
-      description: "The same bytes as the readable /v1/faces URL the token was sealed from, under a URL, and an ETag, that reveal nothing of the face's parameters (for recognition tests). Tokens come from the exports of POST /v1/forms; a tampered or foreign token is a 404."
+      description: "The face of the readable /v1/faces URL the token was sealed from, under a URL, an ETag and a length that reveal nothing of the face's parameters (for recognition tests): padded to one length per format and drawing style, pixels and markup unchanged (docs/stimuli.md). Tokens come from the exports of POST /v1/forms, the game and the studies; a token opens only in the format it was sealed for, and a tampered, foreign or swapped token is a 404."
       parameters:
       - name: name
         in: path
