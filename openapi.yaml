@@ -1168,7 +1168,7 @@ paths:
           $ref: "#/components/responses/Problem422"
         "429":
           $ref: "#/components/responses/Problem429"
-      description: "The body is the study's settings with its FormSpec (`spec`, every field optional). The admin token is in the answer once and stored only hashed: keep admin_url. At most 30 studies a minute are created, service-wide."
+      description: "The body is the study's settings with its FormSpec (`spec`, every field optional). A spec without a randomization_seed gets a random one, kept with the study and shown in its summary, so that no public route draws the study's faces. The admin token is in the answer once and stored only hashed: keep admin_url. At most 30 studies a minute are created, service-wide."
       requestBody:
         required: true
         content:

@@ -86,6 +86,8 @@ def paths() -> dict[str, Any]:
             "create_study", "Create a study", {"201": _json("The study, its links and its admin token", "CreatedStudy"),
                                                **_problems(400, 413, 414, 415, 422, 429)},
             description="The body is the study's settings with its FormSpec (`spec`, every field optional). "
+                        "A spec without a randomization_seed gets a random one, kept with the study and shown "
+                        "in its summary, so that no public route draws the study's faces. "
                         "The admin token is in the answer once and stored only hashed: keep admin_url. "
                         "At most 30 studies a minute are created, service-wide.",
             body="StudySettings", study=False)},
