@@ -1307,7 +1307,7 @@ paths:
           pattern: "^[A-Za-z0-9_-]{22}$"
       responses:
         "200":
-          description: "One row per answer: respondent, age, sex, version, position, item_id, answer, status, response_ms, answered_at, facestim_version, model_key, q_<question>"
+          description: "One row per answer: respondent, age, sex, version, position, item_id, answer, status, response_ms, answered_at, set_key, facestim_version, model_key, q_<question> (analyse it with the spec from the study's summary: rows of another set_key are refused)"
           content:
             text/csv:
               schema:

@@ -106,8 +106,9 @@ def paths() -> dict[str, Any]:
         "/v1/studies/{study_id}/answers.csv": {"get": _op(
             "study_answers", "Every answer, as the CSV POST /v1/analysis reads",
             {"200": {"description": "One row per answer: respondent, age, sex, version, position, item_id, answer, "
-                                    "status, response_ms, answered_at, facestim_version, model_key, "
-                                    "q_<question>",
+                                    "status, response_ms, answered_at, set_key, facestim_version, model_key, "
+                                    "q_<question> (analyse it with the spec from the study's summary: rows of "
+                                    "another set_key are refused)",
                      "content": {"text/csv": {"schema": {"type": "string"}}}}, **_problems(400, 401, 404)},
             security=ADMIN)},
         "/v1/studies/{study_id}/analysis": {"get": _op(
