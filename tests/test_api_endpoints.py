@@ -262,13 +262,20 @@ def test_form_params_with_unicode_seed(client: TestClient) -> None:
     assert r.status_code == 200
 
 
-@pytest.mark.parametrize("row", [{"version": True, "position": 1}, {"version": 1, "position": True},
-                                 {"version": 1, "position": 1, "age": False}])
-def test_analysis_rows_take_no_booleans(client: TestClient, row: dict) -> None:
+@pytest.mark.parametrize(("row", "column", "kind"), [
+    ({"version": True, "position": 1}, "version", "a boolean"),
+    ({"version": 1, "position": True}, "position", "a boolean"),
+    ({"version": 1, "position": 1, "age": False}, "age", "a boolean"),
+    ({"version": 1, "position": 1, "set_key": ["x"]}, "set_key", "an array"),
+    ({"version": 1, "position": 1, "sex": {"is": "f"}}, "sex", "an object"),
+])
+def test_analysis_cells_are_numbers_text_or_null(client: TestClient, row: dict, column: str, kind: str) -> None:
+    """A cell of another JSON type is said once, naming its row and column (not once per type of the
+    union it is not)."""
     rows = [{"respondent": "a", "answer": "happy", **row}]
     r = post_analysis(client, {"spec": {"versions": 2}, "answers": rows})
-    assert r.status_code == 422 and r.json()["parameter"] == "answers"
-    assert "boolean" in r.json()["detail"] and "row 0" in r.json()["detail"]
+    assert r.status_code == 422 and r.json()["parameter"] == f"answers.0.{column}" and len(r.json()["errors"]) == 1
+    assert kind in r.json()["detail"] and "row 0" in r.json()["detail"]
 
 
 @pytest.mark.parametrize("body", [{"versions": "2"}, {"versions": 2.0}, {"no_same_emotion_adjacent": "no"},

@@ -8,6 +8,7 @@ halfway through.
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -64,13 +65,19 @@ class AnalysisRequest(BaseModel):
 
     @field_validator("answers", mode="before")
     @classmethod
-    def _no_bool_fields(cls, value: Any) -> Any:
-        # true is no version, position or age; said once, not as each type of the union it is not
+    def _scalar_cells(cls, value: Any) -> Any:
+        # A cell is a number, text or null: a boolean (true is no version, position or age), a list or
+        # an object is said once, naming its row and column, not as each type of the union it is not.
         for k, row in enumerate(value if isinstance(value, list) else ()):
-            flag = next((c for c, v in row.items() if isinstance(v, bool)), None) if isinstance(row, dict) else None
-            if flag is not None:
-                raise ValueError(f"answers row {k}: {flag}={row[flag]!r} is a boolean; allowed: a number, text "
-                                 "or null")
+            if not isinstance(row, dict):
+                continue
+            bad = next((c for c, v in row.items()
+                        if isinstance(v, bool) or not isinstance(v, str | int | float | None)), None)
+            if bad is not None:
+                cell = row[bad]
+                kind = "a boolean" if isinstance(cell, bool) else "an object" if isinstance(cell, dict) else "an array"
+                raise InputError(f"answers row {k}: {bad} is {kind}; allowed: a number, text or null",
+                                 field=f"{k}.{bad}", value=json.dumps(cell)[:80], allowed="a number, text or null")
         return value
 
     @model_validator(mode="after")
