@@ -22,7 +22,9 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from urllib.parse import urlencode
 
+from app.api.form_params import TABLES as ANALYSIS_TABLES
 from app.api.problems import Problem
+from app.config import LOG_LEVELS
 from app.errors import DataError, InputError
 
 
@@ -58,9 +60,10 @@ def _face_options() -> tuple[str, ...]:
 def cmd_serve(args: argparse.Namespace) -> int:
     from app.api.server import ModelNotReady, PortInUse, ServeOptions, serve
     from app.config import settings
+    from app.secret import SecretError
 
     config = settings()
-    workers = args.workers or config.workers
+    workers = config.workers if args.workers is None else args.workers
     if workers > 1:  # one /metrics for all workers: see app/api/metrics.py
         from app.api.metrics import share_between_workers
 
@@ -71,15 +74,47 @@ def cmd_serve(args: argparse.Namespace) -> int:
                            args.log_level or config.log_level,
                            keep_alive_s=config.keep_alive_s, header_timeout_s=config.header_timeout_s,
                            body_timeout_s=config.body_timeout_s, max_header_bytes=config.max_header_bytes))
-    except (ModelNotReady, PortInUse) as exc:
+    except (ModelNotReady, PortInUse, SecretError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
     return 0
 
 
-def _suffix(output: str) -> str | None:
+def _in_range(low: int, high: int) -> Callable[[str], int]:
+    """An argparse type: an integer low..high (argparse names the option when it is not)."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer; allowed: {low}..{high}") from None
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"{value} is out of range; allowed: {low}..{high}")
+        return value
+    return parse
+
+
+def _age_bins(text: str) -> list[int]:
+    try:
+        return [int(b) for b in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}; allowed: whole numbers separated by commas, "
+                                         "such as 25,55") from None
+
+
+FACE_EXTENSIONS = ("svg", "png", "json")
+
+
+def _suffix(output: str, given: str | None) -> str | None:
+    """The format an output file's extension names (checked against --format where both are given);
+    with no --format, a ValueError for an extension that names none (a .jpg would otherwise be
+    written as SVG under that name)."""
     ext = Path(output).suffix.lower().lstrip(".")
-    return ext if ext in ("svg", "png", "json") else None
+    if ext in FACE_EXTENSIONS:
+        return ext
+    if given is not None:
+        return None
+    raise ValueError(f"-o {output}: the format comes from the extension, and {'.' + ext if ext else 'no extension'} "
+                     f"names none; allowed: .{', .'.join(FACE_EXTENSIONS)}, or --format")
 
 
 def cmd_face(args: argparse.Namespace) -> int:
@@ -87,7 +122,7 @@ def cmd_face(args: argparse.Namespace) -> int:
     from app.api.face_params import face_from_pairs
 
     pairs = [(name, str(getattr(args, name))) for name in _face_options() if getattr(args, name) is not None]
-    request = face_from_pairs(pairs, _suffix(args.output) if args.output != "-" else None)
+    request = face_from_pairs(pairs, None if args.output == "-" else _suffix(args.output, args.format))
     content = pipeline.render(request)
     if args.output == "-":
         sys.stdout.buffer.write(content)
@@ -111,8 +146,12 @@ def _animation_request(args: argparse.Namespace):
     from app.api.animation_params import get_params, parse_animation, parse_series_animation, post_params
 
     allowed = post_params() if args.series else get_params()
-    if args.format is None and Path(args.output).suffix.lower() in ANIMATION_EXTENSIONS:
-        args.format = ANIMATION_EXTENSIONS[Path(args.output).suffix.lower()]
+    if args.format is None:
+        ext = Path(args.output).suffix.lower()
+        if ext not in ANIMATION_EXTENSIONS:  # an .mp4 would otherwise be an animated SVG under that name
+            raise ValueError(f"-o {args.output}: the format comes from the extension, and {ext or 'no extension'} "
+                             f"names none; allowed: {', '.join(ANIMATION_EXTENSIONS)}, or --format")
+        args.format = ANIMATION_EXTENSIONS[ext]
     pairs = []
     for name in _animate_options():
         if getattr(args, name) is None:
@@ -209,7 +248,7 @@ def cmd_analyse(args: argparse.Namespace) -> int:
 
     spec = _read_spec(args.spec).model_dump(mode="json")
     answers = Path(args.answers).read_text(encoding="utf-8-sig")
-    bins = [int(b) for b in args.age_bins.split(",")]
+    bins = args.age_bins
     request = analysis_request(json.dumps({"spec": spec, "answers": answers, "age_bins": bins}).encode())
     result = analyse(request.answers, build_form_set(request.spec, image_key), request.age_bins,
                      include_repeats=not args.exclude_repeats)
@@ -253,9 +292,9 @@ def parser() -> argparse.ArgumentParser:
 
     serve = sub.add_parser("serve", help="run the HTTP service (settings from FACESTIM_* variables)")
     serve.add_argument("--host")
-    serve.add_argument("--port", type=int)
-    serve.add_argument("--workers", type=int)
-    serve.add_argument("--log-level")
+    serve.add_argument("--port", type=_in_range(1, 65535))
+    serve.add_argument("--workers", type=_in_range(1, 64))
+    serve.add_argument("--log-level", choices=LOG_LEVELS)
     serve.set_defaults(run=cmd_serve)
 
     face = sub.add_parser("face", help="render one face, with the HTTP API's parameters as options")
@@ -285,9 +324,11 @@ def parser() -> argparse.ArgumentParser:
     analyse = sub.add_parser("analyse", aliases=["analyze"], help="analyse answers to a form set")
     analyse.add_argument("--spec", help="FormSpec JSON file the forms were made from (default: the study's)")
     analyse.add_argument("--answers", required=True, help="answers CSV")
-    analyse.add_argument("--age-bins", default="25,55", help="upper edges of the age groups")
+    analyse.add_argument("--age-bins", type=_age_bins, default=[25, 55],
+                         help="upper edges of the age groups, e.g. 25,55 (the default)")
     analyse.add_argument("--format", choices=("json", "csv"), default="json")
-    analyse.add_argument("--table", default="recognition", help="the CSV table for a file or stdout")
+    analyse.add_argument("--table", choices=ANALYSIS_TABLES, default="recognition",
+                         help="the CSV table for a file or stdout (default: recognition)")
     analyse.add_argument("--exclude-repeats", action="store_true", help="leave repeated items out of the tables")
     analyse.add_argument("-o", "--output", default="-", help="file, folder (every CSV table) or - for stdout")
     analyse.set_defaults(run=cmd_analyse)
@@ -309,14 +350,15 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Problem as exc:
         for issue in exc.issues or ():
             where = f"{issue.parameter}: " if issue.parameter else ""
-            allowed = f" (allowed: {issue.allowed})" if issue.allowed and "expected" not in issue.detail else ""
+            said = "expected" in issue.detail or "allowed:" in issue.detail  # a detail that says it already
+            allowed = f" (allowed: {issue.allowed})" if issue.allowed and not said else ""
             print(f"error: {where}{issue.detail}{allowed}", file=sys.stderr)
         if not exc.issues:
             print(f"error: {exc}", file=sys.stderr)
         return 2
     except InputError as exc:
         where = f"{exc.field}: " if exc.field else ""
-        allowed = f" (allowed: {exc.allowed})" if exc.allowed else ""
+        allowed = f" (allowed: {exc.allowed})" if exc.allowed and "allowed:" not in str(exc) else ""
         print(f"error: {where}{exc}{allowed}", file=sys.stderr)
         return 2
     except (OSError, ValueError) as exc:

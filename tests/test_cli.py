@@ -146,3 +146,37 @@ def test_serve_answers_over_http(workers: int) -> None:
     finally:
         server.terminate()
         server.wait(timeout=30)
+
+
+@pytest.mark.parametrize(("argv", "said"), [
+    (["face", "--emotion", "anger", "-o", "{tmp}/x.jpg"], "names none; allowed: .svg, .png, .json"),
+    (["face", "--emotion", "anger", "-o", "{tmp}/noext"], "no extension names none"),
+    (["animate", "--emotion", "happiness", "-o", "{tmp}/x.mp4"], "names none; allowed: .svg, .apng"),
+    (["analyse", "--answers", "docs/examples/answers.csv", "--age-bins", "abc"], "--age-bins"),
+    (["analyse", "--answers", "docs/examples/answers.csv", "--format", "csv", "--table", "confusoin"], "--table"),
+    (["serve", "--port", "70000"], "--port: 70000 is out of range; allowed: 1..65535"),
+    (["serve", "--workers", "0"], "--workers: 0 is out of range"),
+    (["serve", "--log-level", "loud"], "--log-level"),
+])
+def test_a_mistaken_command_says_what_is_wrong_and_writes_nothing(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                                                  argv: list[str], said: str) -> None:
+    """A new user's usual mistakes: an unknown output extension (it was written as SVG under that
+    name), a typo in a choice, an option out of range (it was a traceback, or silently the default)."""
+    argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    try:
+        code = main(argv)
+    except SystemExit as exc:  # argparse's own refusal
+        code = exc.code
+    assert code == 2 and said in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_short_secret_stops_serve_with_the_message(tmp_path: Path) -> None:
+    done = run("serve", "--port", "1", env={"FACESTIM_SECRET": "short", "FACESTIM_DATA_DIR": str(tmp_path)})
+    assert done.returncode == 1 and b"Traceback" not in done.stderr
+    assert b"FACESTIM_SECRET is 5 bytes long; allowed: at least 32" in done.stderr
+
+
+def test_an_error_says_what_is_allowed_once(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    assert main(["face", "--intensity", "150", "-o", str(tmp_path / "x.svg")]) == 2
+    assert capsys.readouterr().err.count("allowed") == 1
