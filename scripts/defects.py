@@ -299,7 +299,11 @@ def main() -> None:
     fixed = None
     if args.emotion or args.blend or args.aus:
         blend = {e: float(w) for e, _, w in (i.partition(":") for i in args.blend.split(","))} if args.blend else None
-        fixed = ExpressionSpec(args.emotion or "neutral", args.intensity, None, blend, _units(args.aus), args.ruleset)
+        try:
+            fixed = ExpressionSpec(args.emotion or "neutral", args.intensity, None, blend, _units(args.aus),
+                                   args.ruleset)
+        except ValueError as exc:  # an unknown emotion or unit: the model's own message, without a traceback
+            parser.error(str(exc))
     results = survey(args.count, args.seed, fixed, args.population, args.asymmetry)
     bad = [(r, d) for r, d in results if d]
     what = "random faces" if fixed is None else f"seeds 0-{args.count - 1} of that face"
