@@ -57,6 +57,14 @@ def _face_options() -> tuple[str, ...]:
     return tuple(face_params())
 
 
+def _help(name: str, *tables: Callable[[], dict]) -> str:
+    """An option's help: what the HTTP parameter of that name allows (% escaped for argparse)."""
+    allowed = next((t()[name].allowed for t in tables if name in t()), "")
+    if len(allowed) > 200:  # a list of every population: the start of it, the rest in the error or the API
+        allowed = allowed[:allowed.rfind(",", 0, 160)] + ", ..."
+    return allowed.replace("%", "%%")
+
+
 def cmd_serve(args: argparse.Namespace) -> int:
     from app.api.server import ModelNotReady, PortInUse, ServeOptions, serve
     from app.config import settings
@@ -298,14 +306,17 @@ def parser() -> argparse.ArgumentParser:
     serve.set_defaults(run=cmd_serve)
 
     face = sub.add_parser("face", help="render one face, with the HTTP API's parameters as options")
+    from app.api.animation_params import get_params, post_params
+    from app.api.face_params import face_params
+
     for name in _face_options():
-        face.add_argument("--" + name.replace("_", "-"), dest=name)
+        face.add_argument("--" + name.replace("_", "-"), dest=name, help=_help(name, face_params))
     face.add_argument("-o", "--output", default="-", help="file (format from its extension) or - for stdout")
     face.set_defaults(run=cmd_face)
 
     animate = sub.add_parser("animate", help="write an animation (expression, transition or AU series) to a file")
     for name in _animate_options():
-        animate.add_argument("--" + name.replace("_", "-"), dest=name)
+        animate.add_argument("--" + name.replace("_", "-"), dest=name, help=_help(name, get_params, post_params))
     animate.add_argument("--series", help="an action-unit series (OpenFace or py-feat CSV, or the long form as CSV "
                          "or .json; - for stdin) to drive the face with; then the options are POST's")
     animate.add_argument("-o", "--output", required=True, help="file (format from its extension: .svg .apng .png "

@@ -180,3 +180,17 @@ def test_a_short_secret_stops_serve_with_the_message(tmp_path: Path) -> None:
 def test_an_error_says_what_is_allowed_once(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     assert main(["face", "--intensity", "150", "-o", str(tmp_path / "x.svg")]) == 2
     assert capsys.readouterr().err.count("allowed") == 1
+
+
+@pytest.mark.parametrize(("command", "option", "said"), [
+    ("face", "--intensity", "a number 0..100 (percent)"),
+    ("face", "--crop", "head"),
+    ("animate", "--hold", "seconds at the apex"),
+    ("animate", "--smoothing", "seconds"),
+])
+def test_every_option_says_what_it_takes(capsys: pytest.CaptureFixture[str], command: str, option: str,
+                                         said: str) -> None:
+    with pytest.raises(SystemExit):
+        main([command, "--help"])
+    text = " ".join(capsys.readouterr().out.split())  # argparse wraps the help
+    assert said in text[text.index(option + " "):]
