@@ -109,20 +109,19 @@ def _age_bins(text: str) -> list[int]:
                                          "such as 25,55") from None
 
 
-FACE_EXTENSIONS = ("svg", "png", "json")
+FACE_EXTENSIONS = {".svg": "svg", ".png": "png", ".json": "json"}
 
 
-def _suffix(output: str, given: str | None) -> str | None:
-    """The format an output file's extension names (checked against --format where both are given);
-    with no --format, a ValueError for an extension that names none (a .jpg would otherwise be
-    written as SVG under that name)."""
-    ext = Path(output).suffix.lower().lstrip(".")
-    if ext in FACE_EXTENSIONS:
-        return ext
+def _extension_format(output: str, extensions: dict[str, str], given: str | None) -> str | None:
+    """The format an output file's extension names; None where it names none but --format is given;
+    else a ValueError (a .jpg would otherwise be written as SVG under that name)."""
+    ext = Path(output).suffix.lower()
+    if ext in extensions:
+        return extensions[ext]
     if given is not None:
         return None
-    raise ValueError(f"-o {output}: the format comes from the extension, and {'.' + ext if ext else 'no extension'} "
-                     f"names none; allowed: .{', .'.join(FACE_EXTENSIONS)}, or --format")
+    raise ValueError(f"-o {output}: the format comes from the extension, and {ext or 'no extension'} "
+                     f"names none; allowed: {', '.join(extensions)}, or --format")
 
 
 def cmd_face(args: argparse.Namespace) -> int:
@@ -130,7 +129,8 @@ def cmd_face(args: argparse.Namespace) -> int:
     from app.api.face_params import face_from_pairs
 
     pairs = [(name, str(getattr(args, name))) for name in _face_options() if getattr(args, name) is not None]
-    request = face_from_pairs(pairs, None if args.output == "-" else _suffix(args.output, args.format))
+    fmt = None if args.output == "-" else _extension_format(args.output, FACE_EXTENSIONS, args.format)
+    request = face_from_pairs(pairs, fmt)
     content = pipeline.render(request)
     if args.output == "-":
         sys.stdout.buffer.write(content)
@@ -155,11 +155,7 @@ def _animation_request(args: argparse.Namespace):
 
     allowed = post_params() if args.series else get_params()
     if args.format is None:
-        ext = Path(args.output).suffix.lower()
-        if ext not in ANIMATION_EXTENSIONS:  # an .mp4 would otherwise be an animated SVG under that name
-            raise ValueError(f"-o {args.output}: the format comes from the extension, and {ext or 'no extension'} "
-                             f"names none; allowed: {', '.join(ANIMATION_EXTENSIONS)}, or --format")
-        args.format = ANIMATION_EXTENSIONS[ext]
+        args.format = _extension_format(args.output, ANIMATION_EXTENSIONS, None)
     pairs = []
     for name in _animate_options():
         if getattr(args, name) is None:

@@ -105,9 +105,7 @@ class Tokens:
         data = _b64decode(token)
         if len(data) < 16 + PAD_BYTES or (len(data) - 16) % PAD_BYTES:
             raise InvalidToken()
-        for ad in (_ad(kind), _LEGACY.get(kind)):
-            if ad is None:
-                break
+        for ad in (_ad(kind), *((_LEGACY[kind],) if kind in _LEGACY else ())):
             try:
                 plain = self._cipher.decrypt(data, [ad])
             except InvalidTag:

@@ -190,14 +190,14 @@ def measure(client: str, base: str, script: Path | None, scenario: str, etag: st
 
 
 def bench(workers: int, client: str, seconds: float, connections: int, script: Path | None,
-          run: int = 0, root: Path = ROOT, scenarios: tuple[str, ...] = SCENARIOS) -> list[Result]:
+          run: int = 0) -> list[Result]:
     port = free_port()
-    server = start(workers, port, root)
+    server = start(workers, port)
     base = f"http://127.0.0.1:{port}"
     try:
         etag = warm(base, workers)
         out = []
-        for n, scenario in enumerate(scenarios):
+        for n, scenario in enumerate(SCENARIOS):
             # A discarded second first, so that no row pays for the one before it; cold rows
             # warm up on seeds of their own.
             seeds = (run * 100 + workers * 10 + n) * 10**10
@@ -205,7 +205,7 @@ def bench(workers: int, client: str, seconds: float, connections: int, script: P
             stats = measure(client, base, script, scenario, etag, seconds, connections, seed_base=seeds)
             out.append(Result(scenario, workers, stats["requests"] / stats["seconds"], stats["p50"], stats["p99"],
                               stats["errors"]))
-        if workers == 1 and scenarios == SCENARIOS:
+        if workers == 1:
             stats = measure(client, base, script, "cold svg", etag, seconds, 1, seed_base=(run * 100 + 99) * 10**10)
             out.append(Result(SERIAL, 1, stats["requests"] / stats["seconds"], stats["p50"], stats["p99"],
                               stats["errors"]))

@@ -165,18 +165,21 @@ def _pick(given: Mapping[str, Any], names: tuple[str, ...]) -> dict[str, Any]:
     return {n: given[n] for n in names if n in given}
 
 
-def _elsewhere(params: Mapping[str, Param]) -> dict[str, str]:
-    """Where the parameters of the other form of /v1/animations apply, for a request that gives them here."""
-    if params is get_params():
+@cache
+def _elsewhere(method: str) -> dict[str, str]:
+    """Where the parameters of the other form of /v1/animations apply, for a `method` request that
+    gives them."""
+    if method == "GET":
         return {n: "applies to POST /v1/animations, which animates a recorded series"
-                for n in post_params() if n not in params}
+                for n in post_params() if n not in get_params()}
     return {n: "applies to GET /v1/animations; a posted series gives its own times"
-            for n in get_params() if n not in params}
+            for n in get_params() if n not in post_params()}
 
 
-def _split(raw: bytes | str, params: Mapping[str, Param]) -> tuple[dict[str, str], dict[str, Any], _Found]:
+def _split(raw: bytes | str, params: Mapping[str, Param],
+           method: str) -> tuple[dict[str, str], dict[str, Any], _Found]:
     """(the face's raw values, the motion's parsed values, the problems so far)."""
-    values, issues = checked_values(decode_query(raw), params, _elsewhere(params))
+    values, issues = checked_values(decode_query(raw), params, _elsewhere(method))
     face = set(face_params()) - {"format"}
     own = {n: p for n, p in params.items() if n not in face}
     given = parse_values({n: v for n, v in values.items() if n in own}, own, issues)
@@ -186,7 +189,7 @@ def _split(raw: bytes | str, params: Mapping[str, Param]) -> tuple[dict[str, str
 def parse_animation(raw: bytes | str) -> AnimationRequest:
     """GET /v1/animations: an expression, or with from and to a transition."""
     params = get_params()
-    face_values, given, found = _split(raw, params)
+    face_values, given, found = _split(raw, params, "GET")
     transition = "from" in given or "to" in given or any(i.parameter in ("from", "to") for i in found.issues)
     if transition:
         for end in ("from", "to"):
@@ -217,7 +220,7 @@ def parse_animation(raw: bytes | str) -> AnimationRequest:
 def parse_series_animation(raw: bytes | str, body: bytes, json_body: bool | None) -> AnimationRequest:
     """POST /v1/animations: a face driven by the action-unit series in `body` (JSON when
     `json_body`; None: told by its first character)."""
-    face_values, given, found = _split(raw, post_params())
+    face_values, given, found = _split(raw, post_params(), "POST")
     base = found.face(list(face_values.items()))
     options = found.part(SeriesOptions, _pick(given, SERIES))
     fps = found.attempt(lambda: frame_rate(given.get("fps", DEFAULT_FPS)))

@@ -180,13 +180,12 @@ def validation_issues(errors: Sequence[dict[str, Any]], schema: dict[str, Any] |
         value = None if e.get("type") == "missing" else e.get("input")
         loc = tuple(e.get("loc", ()))
         error = (e.get("ctx") or {}).get("error")
-        if isinstance(error, InputError) and error.field:
+        domain = error if isinstance(error, InputError) else None
+        if domain is not None and domain.field:
             # A check across fields (a model validator) names the field it judged, and its value,
             # not the whole object it was given.
-            loc, value = (*loc, *error.field.split(".")), error.value
-        said = message.partition("allowed: ")[2].strip() or None
-        if isinstance(error, InputError) and error.allowed:
-            said = error.allowed
+            loc, value = (*loc, *domain.field.split(".")), domain.value
+        said = (domain and domain.allowed) or message.partition("allowed: ")[2].strip() or None
         allowed = said or (allowed_at(schema, loc) if schema is not None else None)
         out.append(Issue(_location(loc), message, None if value is None else shown(value), allowed))
     return out

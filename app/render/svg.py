@@ -41,7 +41,7 @@ from __future__ import annotations
 
 import hashlib
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -52,7 +52,7 @@ from app.render.numbers import fixed, fixed_cents, fixed_mm, runs_prefix, runs_s
 from app.render.numbers import spell as _spell
 from app.render.options import RenderOptions
 from app.render.paths import path_points, path_points_into
-from app.render.scene import Scene, Stroke, StrokeLayout, Strokes
+from app.render.scene import Circle, Scene, Stroke, StrokeLayout, Strokes
 from app.render.stroke_markup import PATH_START, layout_plan, markup, width_groups
 
 __all__ = ["RenderOptions", "clip_data", "crop_box", "fixed", "fixed_mm", "path_data", "render_svg", "view_box",
@@ -90,12 +90,15 @@ def crop_box(scene: Scene, crop: str) -> Box:
     return _crop_box(scene, crop, path_points(scene.strokes)[0])
 
 
+def _reach(widths: Iterable[float], circles: Iterable[Circle], line_width: float) -> float:
+    """Half the widest line in mm, of strokes and open circles: how far the ink of a line reaches
+    beyond the path it follows."""
+    return 0.5 * line_width * max([0.0, *widths, *(c.width for c in circles if not c.filled and c.radius > 0)])
+
+
 def stroke_reach(scenes: Sequence[Scene], line_width: float) -> float:
-    """Half the widest line of the scenes in mm (strokes and open circles): how far the ink of a
-    line reaches beyond the path it follows."""
-    widest = max((w for scene in scenes for w in Strokes.pack(scene.strokes).widths), default=0.0)
-    widest = max([widest, *(c.width for scene in scenes for c in scene.circles if not c.filled and c.radius > 0)])
-    return 0.5 * widest * line_width
+    """`_reach` of the widest line of any of the scenes."""
+    return max((_reach(Strokes.pack(s.strokes).widths, s.circles, line_width) for s in scenes), default=0.0)
 
 
 def view_box(scene: Scene, options: RenderOptions) -> tuple[float, float, float]:
@@ -187,7 +190,7 @@ def render_svg(scene: Scene, options: RenderOptions = RenderOptions()) -> bytes:
         outlines.take(plan.clip_rows, axis=0, out=values[plan.outlines].reshape(-1, 2), mode="clip")
     if shown:
         values[plan.circles] = [v for c in shown for v in (*c.center, c.radius)]
-    reach = 0.5 * line_width * max([0.0, *strokes.widths, *(c.width for c in shown if not c.filled)])
+    reach = _reach(strokes.widths, shown, line_width)
     if options.crop == "face":
         box = scene.face
         x, y, side = map(fixed_cents, _view_box_of(box.x0, box.y0, box.x1, box.y1, options.padding, reach))
